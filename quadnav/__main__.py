@@ -1,0 +1,6 @@
+"""``python -m quadnav`` is the ``quadnav`` command."""
+
+from quadnav.cli import main
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,262 @@
+"""The runner: one world in, one run directory out.
+
+Each stage is a plain call that takes the previous stage's value objects:
+
+    world -> TerrainMaps (height, gradient, cost, scatter) -> BodyPath -> FootstepPlan
+          -> Motion -> physics replay -> run directory
+
+Everything pluggable is built from the config first (``build_components``), so a typo in
+the config fails before any work starts. A stage that cannot do its job raises
+``StageFailure``; the runner records it as the row's ``status`` and still writes what was
+made before it (maps, plan, trace, figures). ``result.json`` is written last.
+"""
+
+from __future__ import annotations
+
+import logging
+import time
+import traceback
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from omegaconf import DictConfig, OmegaConf
+
+from quadnav.collision.base import CollisionChecker
+from quadnav.config import build
+from quadnav.errors import ConfigError, QuadnavError, StageFailure
+from quadnav.gait.base import Gait, Motion
+from quadnav.io import pickles
+from quadnav.io.provenance import provenance
+from quadnav.io.results import empty_row, is_complete, read_result, write_result
+from quadnav.maps.cost import CostModel
+from quadnav.maps.gradient import gradient_map
+from quadnav.maps.height import HeightMapper
+from quadnav.maps.scatter import build_scatter
+from quadnav.maps.terrain import TerrainMaps
+from quadnav.planning.body.base import BodyPath, BodyPlanner
+from quadnav.planning.steps.base import FootstepPlan, StepPlanner
+from quadnav.robot.model import RobotModel
+from quadnav.sim.base import Simulator
+from quadnav.world.world import World, WorldGenerator
+
+log = logging.getLogger(__name__)
+
+STAGES = ("world", "robot", "maps", "body", "steps", "motion", "sim")
+
+
+@dataclass
+class Components:
+    """Every pluggable stage, built from the config before any work starts."""
+
+    world: WorldGenerator
+    heightmap: HeightMapper
+    costmap: CostModel
+    body: BodyPlanner
+    steps: StepPlanner
+    gait: Gait
+    sim: Simulator
+
+
+@dataclass
+class RunState:
+    """What a run has made so far: the trace and figures are written from it, however far it got."""
+
+    world: World | None = None
+    robot: RobotModel | None = None
+    maps: TerrainMaps | None = None
+    body_path: BodyPath | None = None
+    footsteps: FootstepPlan | None = None
+    motion: Motion | None = None
+    sim: dict[str, Any] = field(default_factory=dict)
+
+
+def build_components(cfg: DictConfig) -> Components:
+    return Components(
+        world=build(cfg.world, WorldGenerator, "world"),
+        heightmap=build(cfg.heightmap, HeightMapper, "heightmap"),
+        costmap=build(cfg.costmap, CostModel, "costmap"),
+        body=build(cfg.planner.body, BodyPlanner, "planner/body"),
+        steps=build(cfg.planner.steps, StepPlanner, "planner/steps"),
+        gait=build(cfg.gait, Gait, "gait"),
+        sim=build(cfg.sim, Simulator, "sim"),
+    )
+
+
+def choices_of(cfg: DictConfig) -> dict[str, str]:
+    """The option chosen in each config group (``hydra.runtime.choices``), without Hydra's own."""
+    choices: dict[str, Any] = {}
+    if "hydra" in cfg:
+        choices = OmegaConf.to_container(cfg.hydra.runtime.choices, resolve=False)  # type: ignore[assignment]
+    else:
+        from hydra.core.hydra_config import HydraConfig
+
+        if HydraConfig.initialized():
+            choices = OmegaConf.to_container(HydraConfig.get().runtime.choices, resolve=False)  # type: ignore[assignment]
+    return {k: str(v) for k, v in choices.items() if not k.startswith("hydra/") and v is not None}
+
+
+def overrides_of(cfg: DictConfig) -> list[str]:
+    if "hydra" in cfg:
+        return list(cfg.hydra.overrides.task)
+    from hydra.core.hydra_config import HydraConfig
+
+    return list(HydraConfig.get().overrides.task) if HydraConfig.initialized() else []
+
+
+def base_row(cfg: DictConfig) -> dict[str, Any]:
+    """The row's identity columns: world, robot, seed, backends, provenance."""
+    choices = choices_of(cfg)
+    row = empty_row()
+    row.update(
+        world=choices.get("world", cfg.world.get("name")),
+        robot=choices.get("robot", cfg.robot.get("name")),
+        seed=int(cfg.seed),
+        heightmap=choices.get("heightmap"),
+        costmap=choices.get("costmap"),
+        planner_body=choices.get("planner/body"),
+        planner_steps=choices.get("planner/steps"),
+        gait=choices.get("gait"),
+        collision=choices.get("collision"),
+        sim=choices.get("sim"),
+        status="running",
+    )
+    row.update(provenance(choices=choices, overrides=overrides_of(cfg), seed=int(cfg.seed)))
+    return row
+
+
+def run(cfg: DictConfig, out_dir: str | Path, skip_complete: bool = True) -> dict[str, Any]:
+    """Run the whole pipeline for ``cfg`` into ``out_dir``; return the result row.
+
+    A finished run directory (complete ``result.json``) is returned as is when
+    ``skip_complete`` (so an interrupted sweep re-started with the same command only runs
+    what is missing). Config and input errors are written to the row and re-raised;
+    stage failures and unexpected errors end up in the row only.
+    """
+    out_dir = Path(out_dir)
+    if skip_complete and is_complete(out_dir):
+        log.info("%s: complete result.json found, skipping", out_dir)
+        return read_result(out_dir / "result.json") | {"skipped": True}
+    out_dir.mkdir(parents=True, exist_ok=True)
+    row = base_row(cfg)
+    state = RunState()
+    stage = "config"
+    complete = True
+    rng = np.random.default_rng(int(cfg.seed))
+    stop_after = cfg.get("stop_after")
+    if stop_after is not None and stop_after not in STAGES:
+        raise ConfigError(f"stop_after={stop_after}: must be one of {', '.join(STAGES)} or null")
+    try:
+        parts = build_components(cfg)
+        for stage in STAGES:
+            _run_stage(stage, cfg, parts, state, row, rng, out_dir)
+            if stage == stop_after:
+                break
+        row["status"] = "ok"
+    except StageFailure as failure:
+        row.update(status=failure.status, failed_stage=stage, message=failure.message)
+        row.update({k: v for k, v in failure.metrics.items() if k in row})
+    except QuadnavError as exc:
+        # bad config or input: the row records it, the caller prints it and exits non-zero
+        row.update(status="error", failed_stage=stage, message=str(exc))
+        complete = False
+        _finish(cfg, state, row, out_dir, complete)
+        raise
+    except Exception as exc:
+        row.update(status="error", failed_stage=stage, message=f"{type(exc).__name__}: {exc}")
+        (out_dir / "error.log").write_text(traceback.format_exc())
+    _finish(cfg, state, row, out_dir, complete)
+    return row
+
+
+def _run_stage(stage: str, cfg, parts: Components, state: RunState, row: dict, rng, out_dir: Path) -> None:
+    if stage == "world":
+        state.world = parts.world.build()
+    elif stage == "robot":
+        state.robot = build(cfg.robot, RobotModel, "robot")
+    elif stage == "maps":
+        t0 = time.perf_counter()
+        height = parts.heightmap.build(state.world, rng)
+        gradient = gradient_map(height)
+        cost = parts.costmap.build(height, gradient)
+        scatter = build_scatter(height, cost, **cfg.scatter)
+        row["map_build_s"] = time.perf_counter() - t0
+        row.update(parts.heightmap.metrics())
+        state.maps = TerrainMaps(height, gradient, cost, scatter)
+        for name in ("height", "gradient", "cost", "scatter"):
+            pickles.dump(getattr(state.maps, name), out_dir / "maps" / f"{name}.pkl", kind=name)
+    elif stage == "body":
+        world, robot = state.world, state.robot
+        path = parts.body.plan(state.maps, world.region, robot.spec.base_state, world.start, world.goal)
+        state.body_path = path
+        row.update(hl_search_s=path.search_s, hl_expansions=path.expansions, path_length_m=path.length_m)
+    elif stage == "steps":
+        world, robot = state.world, state.robot
+        steps = parts.steps.plan(state.maps, state.body_path, robot.spec, robot.reach, world.start, world.goal)
+        state.footsteps = steps
+        row.update(
+            step_search_s=steps.search_s,
+            step_expansions=steps.expansions,
+            n_steps=steps.n_steps,
+            step_min_stability_margin_m=steps.min_stability_margin_m,
+        )
+    elif stage == "motion":
+        collision = build(cfg.collision, CollisionChecker, "collision", robot=state.robot, world=state.world)
+        try:
+            t0 = time.perf_counter()
+            motion = parts.gait.run(state.footsteps, state.maps, state.robot, collision)
+            row["control_loop_s"] = time.perf_counter() - t0
+        finally:
+            collision.close()
+        state.motion = motion
+        row.update(motion_metrics(motion, state.world.goal, float(cfg.goal_tolerance_m)))
+    elif stage == "sim":
+        result = parts.sim.replay(state.motion, state.world, state.robot)
+        state.sim = result
+        row.update({k: v for k, v in result.items() if k != "trace"})
+
+
+def motion_metrics(motion: Motion, goal, tolerance: float) -> dict[str, Any]:
+    """The report's metrics of a motion (ticks counted, durations in motion seconds)."""
+    final = motion.torso[-1]
+    goal_err = float(np.hypot(final[0] - goal[0], final[1] - goal[1]))
+    return {
+        "ik_failures": int(np.count_nonzero(~motion.ik_ok)),
+        "self_collision_s": float(np.count_nonzero(motion.self_collision) * motion.dt),
+        "env_collision_s": float(np.count_nonzero(motion.env_collision) * motion.dt),
+        "min_stability_margin_m": float(np.min(motion.stability_margin)),
+        "motion_duration_s": motion.duration_s,
+        "goal_err_m": goal_err,
+        "goal_reached": bool(goal_err <= tolerance),
+        "n_ticks": motion.n_ticks,
+    }
+
+
+def _finish(cfg: DictConfig, state: RunState, row: dict, out_dir: Path, complete: bool) -> None:
+    """Write the plan, the trace and the figures from whatever was made, then result.json last."""
+    # Imported here: these pull in matplotlib and mcap, which the stages themselves never need.
+    from quadnav.io.figures import write_figures
+    from quadnav.io.trace import write_trace
+
+    writers = (
+        ("plan.pkl", lambda: _write_plan(state, out_dir)),
+        ("trace.mcap", lambda: write_trace(out_dir / "trace.mcap", cfg, state)),
+        ("figures", lambda: write_figures(out_dir / "figures", state)),
+    )
+    for name, write in writers:
+        try:
+            write()
+        except Exception as exc:  # an output that fails must not lose the row
+            log.warning("could not write %s: %s", name, exc)
+            row.setdefault("output_errors", []).append(f"{name}: {type(exc).__name__}: {exc}")
+    if state.robot is not None:
+        state.robot.close()
+    write_result(out_dir, row, complete=complete)
+
+
+def _write_plan(state: RunState, out_dir: Path) -> None:
+    if state.body_path is None:
+        return
+    plan = {"body_path": state.body_path, "footsteps": state.footsteps, "motion": state.motion}
+    pickles.dump(plan, out_dir / "plan.pkl", kind="plan")

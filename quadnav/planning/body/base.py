@@ -1,0 +1,44 @@
+"""The BodyPlanner interface (``planner/body`` group) and its BodyPath result."""
+
+from __future__ import annotations
+
+from abc import ABC, abstractmethod
+from dataclasses import dataclass
+
+import numpy as np
+
+from quadnav.maps.terrain import TerrainMaps
+from quadnav.world.world import Pose2, Region
+
+
+@dataclass(frozen=True, eq=False)
+class BodyPath:
+    """The torso route: ``poses`` is ``(n, 3)`` of (x, y, yaw), start first, goal last."""
+
+    poses: np.ndarray
+    cost: float
+    expansions: int
+    search_s: float
+
+    @property
+    def length_m(self) -> float:
+        """Horizontal length of the route (metres)."""
+        return float(np.linalg.norm(np.diff(self.poses[:, :2], axis=0), axis=1).sum())
+
+
+class BodyPlanner(ABC):
+    """Plans the torso's (x, y, yaw) route over the foothold cost map.
+
+    ``plan`` receives the TerrainMaps (it reads the ``cost`` map, and the ``height`` map for
+    what the cost map cannot see, such as feet spread over heights no leg spans), the world
+    ``region``, the robot's ``base_state`` ``(4, 2)`` (nominal feet in the torso frame) and
+    the ``start`` and ``goal`` poses, and returns a BodyPath. Raises ``StageFailure`` with status ``invalid_start`` or
+    ``invalid_goal`` when a pose's feet are untraversable, ``no_body_path`` when the search
+    ends without reaching the goal (budget spent or space exhausted), with ``hl_search_s``
+    and ``hl_expansions`` in its metrics.
+    """
+
+    @abstractmethod
+    def plan(
+        self, maps: TerrainMaps, region: Region, base_state: np.ndarray, start: Pose2, goal: Pose2
+    ) -> BodyPath: ...

@@ -1,0 +1,68 @@
+"""The StepPlanner interface (``planner/steps`` group) and its FootstepPlan result."""
+
+from __future__ import annotations
+
+from abc import ABC, abstractmethod
+from dataclasses import dataclass
+
+import numpy as np
+
+from quadnav.maps.terrain import TerrainMaps
+from quadnav.planning.body.base import BodyPath
+from quadnav.robot.spec import Reach, RobotSpec
+from quadnav.world.world import Pose2
+
+
+@dataclass(frozen=True, eq=False)
+class FootstepPlan:
+    """A footstep sequence. Limb arrays are in limb order 1..4 (index = limb - 1).
+
+    - ``initial``: ``(4, 3)`` footholds before the first step.
+    - ``legs``: ``(s,)`` the limb (1..4) that moves at each step.
+    - ``stances``: ``(s, 4, 3)`` the four footholds *after* each step.
+    - ``indices``: ``(s + 1, 4)`` scatter-list indices of the footholds, initial first.
+    """
+
+    initial: np.ndarray
+    legs: np.ndarray
+    stances: np.ndarray
+    indices: np.ndarray
+    cost: float
+    expansions: int
+    search_s: float
+    min_stability_margin_m: float = float("nan")
+
+    @property
+    def n_steps(self) -> int:
+        return len(self.legs)
+
+    @property
+    def targets(self) -> np.ndarray:
+        """``(s, 3)`` where the moving foot lands at each step."""
+        return self.stances[np.arange(self.n_steps), self.legs - 1]
+
+    def before(self, step: int) -> np.ndarray:
+        """``(4, 3)`` footholds just before step ``step``."""
+        return self.initial if step == 0 else self.stances[step - 1]
+
+
+class StepPlanner(ABC):
+    """Plans which foot moves where along the body path.
+
+    ``plan`` receives the TerrainMaps (scatter list, cost, height), the BodyPath, the
+    RobotSpec (base state, step order), the limbs' Reach, and the start and goal poses;
+    returns a FootstepPlan whose last stance puts the estimated torso pose within the goal
+    threshold. Raises ``StageFailure`` with status ``no_step_plan`` (with
+    ``step_search_s`` and ``step_expansions`` in its metrics) when it cannot.
+    """
+
+    @abstractmethod
+    def plan(
+        self,
+        maps: TerrainMaps,
+        body_path: BodyPath,
+        robot: RobotSpec,
+        reach: Reach,
+        start: Pose2,
+        goal: Pose2,
+    ) -> FootstepPlan: ...

@@ -1,0 +1,26 @@
+"""The Simulator interface (``sim`` group): physics replay of a planned motion."""
+
+from __future__ import annotations
+
+from abc import ABC, abstractmethod
+
+from quadnav.world.world import World
+
+
+class Simulator(ABC):
+    """Replays a Motion under physics.
+
+    ``replay`` receives the Motion, the World and the RobotModel; returns a dict of result
+    columns (``sim_fell``, ``sim_torso_err_m`` ...) and may add a ``"trace"`` entry of
+    simulated poses for the MCAP writer.
+    """
+
+    @abstractmethod
+    def replay(self, motion, world: World, robot) -> dict: ...
+
+
+class NoSimulator(Simulator):
+    """``sim=none``: no physics replay."""
+
+    def replay(self, motion, world: World, robot) -> dict:
+        return {}
