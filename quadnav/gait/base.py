@@ -55,4 +55,6 @@ class Gait(ABC):
     """
 
     @abstractmethod
-    def run(self, plan: FootstepPlan, maps: TerrainMaps, robot, collision: CollisionChecker) -> Motion: ...
+    def run(
+        self, plan: FootstepPlan, maps: TerrainMaps, robot, collision: CollisionChecker
+    ) -> Motion: ...

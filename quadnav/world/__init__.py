@@ -1,5 +1,28 @@
-"""Worlds: terrain meshes and obstacles with a region, start and goal."""
+"""Worlds: terrain meshes and obstacles with a region, start and goal.
 
+The built-in generators (``world`` config group): FlatWorld, ObstacleWorld, FractalWorld,
+RampWorld, StepWorld and MeshFileWorld, all RegionWorldGenerator subclasses.
+"""
+
+from quadnav.world.flat import FlatWorld
+from quadnav.world.fractal import FractalWorld
+from quadnav.world.generator import RegionWorldGenerator
+from quadnav.world.mesh_file import MeshFileWorld
+from quadnav.world.obstacle import ObstacleWorld
+from quadnav.world.ramp import RampWorld
+from quadnav.world.step import StepWorld
 from quadnav.world.world import Pose2, Region, World, WorldGenerator
 
-__all__ = ["Pose2", "Region", "World", "WorldGenerator"]
+__all__ = [
+    "FlatWorld",
+    "FractalWorld",
+    "MeshFileWorld",
+    "ObstacleWorld",
+    "Pose2",
+    "RampWorld",
+    "Region",
+    "RegionWorldGenerator",
+    "StepWorld",
+    "World",
+    "WorldGenerator",
+]

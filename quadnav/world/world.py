@@ -32,10 +32,14 @@ class World:
     def __post_init__(self) -> None:
         xmin, ymin, xmax, ymax = self.region
         if not (xmax > xmin and ymax > ymin):
-            raise ConfigError(f"world.region={list(self.region)}: needs xmin < xmax and ymin < ymax")
+            raise ConfigError(
+                f"world.region={list(self.region)}: needs xmin < xmax and ymin < ymax"
+            )
         for key, pose in (("start", self.start), ("goal", self.goal)):
             if len(pose) != 3 or not np.all(np.isfinite(pose)):
-                raise ConfigError(f"world.{key}={list(pose)}: must be three finite numbers [x, y, yaw]")
+                raise ConfigError(
+                    f"world.{key}={list(pose)}: must be three finite numbers [x, y, yaw]"
+                )
             x, y = pose[0], pose[1]
             if not (xmin <= x <= xmax and ymin <= y <= ymax):
                 raise ConfigError(

@@ -1,0 +1,30 @@
+# The report's step-sequence planner: A* over scatter-list foothold indices, section 2.5
+# (quadnav.planning.steps.astar.AStarStepPlanner). A successor moves the next limb of the
+# step order to a foothold near its desired foothold and pays
+#   w_x (X_d - X)^2 + w_y (Y_d - Y)^2 + w_c C(X, Y) + w_stability max(0, stability_target_m - margin)
+# (X along, Y across the desired torso heading); heuristic (Algorithm 7 shape) on the estimated torso:
+#   w_h' sqrt(h_wx rem^2 + h_wyaw dyaw^2), rem = body path left (or h_wx dx^2 + h_wy dy^2 to the goal: heuristic=report)
+_target_: quadnav.planning.steps.astar.AStarStepPlanner
+dl: 0.175                # step distance dL along the body path (metres; report: 0.175)
+phase_correction: true   # shift by dL (1 - m/4) for the m-th limb of a cycle so each foot steps dL (false: report's dL, steps settle at 8/5 dL)
+successor_radius: null   # candidate footholds within this of the desired one (metres); null = the robot's Reach.foot_radius
+w_x: 20.0                # parabola weight of the error along the desired torso heading (per m^2)
+w_y: 5.0                 # parabola weight of the error across it (per m^2): dodging sideways round a blocked foothold is cheaper than overshooting
+w_c: 1.0                 # weight of the foothold cost map (normalised 0..1)
+w_stability: 1.0         # weight of the support-margin hinge (per metre short of the target); 0 = the report
+stability_target_m: 0.2  # support margins at or above this cost nothing (metres)
+stability_point: support_centroid  # torso position during a swing: support_centroid (where the crawl puts it) or torso (mean of the feet)
+w_h: 2.0                 # heuristic weight (per metre of path left): high enough that a good step lowers f (a fast, near-greedy search), low
+                         # enough that overshooting the desired foothold does not pay (best overshoot ~ w_h / (8 w_x) m)
+heuristic: path          # path = remaining body-path length from the torso's closest point; report = Algorithm 7's distance to the goal
+h_step_cost: true        # add to w_h the typical step cost (w_c x median foothold cost near the path + grid rounding) x 4 / dL:
+                         # without it a costly terrain makes f grow along every branch and the search goes wide
+h_wx: 1.0                # heuristic / goal metric weight of x (per m^2; the path heuristic's weight of the remaining length)
+h_wy: 1.0                # heuristic / goal metric weight of y (per m^2)
+h_wyaw: 1.0              # heuristic / goal metric weight of yaw (per rad^2), wrapped to +-pi
+goal_threshold: 0.1      # goal when the metric error of the estimated torso is below this
+full_cycle_goal: true    # ... and only after whole cycles, so the robot ends standing square
+max_height_diff_m: 0.3   # a foothold may differ from the terrain under the desired foothold by at most this (metres)
+max_start_snap_m: 0.2    # the start's base-state feet must have a foothold this close (metres)
+max_expansions: 20000    # expansion budget; then status no_step_plan
+max_time_s: 5.0          # wall-clock budget of one plan (seconds); then status no_step_plan

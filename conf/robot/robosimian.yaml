@@ -1,0 +1,9 @@
+# The robosimian robot: spec and URDF in robots/robosimian/ (see robots/robosimian/robot.yaml)
+_target_: quadnav.robot.model.RobotModel
+spec: robosimian                # a name under robots/, a folder or a robot.yaml path
+name: robosimian                # the robot's name in result rows
+ik_tolerance: 1.0e-4    # metres: a foot this close to its target counts as reached
+ik_angle_tolerance: 1.0e-3  # radians: the same for commanded foot orientations
+ik_max_iterations: 60   # damped-least-squares iterations before IK reports failure
+ik_damping: 0.01        # DLS damping (metres): bounds the steps near singularities
+reach_cache_dir: ~/.cache/quadnav/reach  # sampled reach cached here (null: memory only)

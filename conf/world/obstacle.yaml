@@ -1,0 +1,12 @@
+# A floor with two tall boxes and a low platform (quadnav.world.obstacle.ObstacleWorld).
+# box_a stands across the straight start -> goal line; the way around it is >= 2.5 m wide.
+_target_: quadnav.world.obstacle.ObstacleWorld
+name: obstacle           # world name in result rows
+seed: ${seed}            # unused here (fixed layout)
+region: [0.0, 0.0, 10.0, 6.0]   # [xmin, ymin, xmax, ymax] of the maps (metres)
+start: [1.5, 3.0, 0.0]   # torso start [x, y, yaw] (metres, radians)
+goal: [8.5, 3.0, 0.0]    # torso goal [x, y, yaw]
+boxes:                   # name: {centre: [x, y], size: [sx, sy, sz]} (metres), standing on z = 0
+  box_a: {centre: [4.0, 2.6], size: [1.5, 1.5, 0.8]}      # too wide to straddle, too tall to step on
+  box_b: {centre: [8.0, 0.9], size: [1.5, 1.5, 0.8]}
+  platform: {centre: [6.0, 4.3], size: [2.0, 1.4, 0.08]}  # low: the robot can walk onto it

@@ -1,0 +1,195 @@
+"""What the three collision backends share: the robot's collision objects, a cheap broad
+phase, and the rules that turn distances into a CollisionReport.
+
+Every backend sees the same geometry: one object per URDF collision primitive (boxes,
+cylinders, spheres, convex hulls of meshes), posed from ``RobotModel.link_matrices``, and
+the World's meshes (terrain, then obstacles). The broad phase is numpy:
+
+- self: bounding spheres of the object pairs that may collide (not adjacent, not allowed);
+- environment: a conservative height bound of the world on a coarse grid; an object
+  whose bounding sphere clears it by more than ``distance_horizon`` cannot be closer.
+
+Only the survivors go to the backend's exact (mesh / primitive) queries, so the answers
+stay exact while a walking robot's torso and upper limbs cost one vectorised test.
+
+Rules: a self-collision is a pair penetrating (signed distance < 0). A link is in
+environment collision when its signed distance to the world is below ``contact_margin``
+(touching counts), except a stance foot, which may sink up to ``stance_tolerance`` into
+the ground (a swing foot touching the ground *is* a collision).
+"""
+
+from __future__ import annotations
+
+from abc import abstractmethod
+
+import numpy as np
+import trimesh
+
+from quadnav.collision.base import CollisionChecker, CollisionReport
+from quadnav.errors import ConfigError
+from quadnav.robot.model import RobotModel
+from quadnav.robot.urdf import Shape
+from quadnav.world.world import World
+
+
+class HeightBound:
+    """Upper bound of the world's height on a grid: max z of the triangles over each cell."""
+
+    def __init__(self, meshes: list[trimesh.Trimesh], cell: float) -> None:
+        tris = np.concatenate([m.triangles for m in meshes]) if meshes else np.zeros((0, 3, 3))
+        if len(tris) == 0:
+            self.origin, self.cell, self.grid = np.zeros(2), cell, np.full((1, 1), -np.inf)
+            return
+        lo, hi = tris[:, :, :2].min(axis=1), tris[:, :, :2].max(axis=1)
+        self.origin = lo.min(axis=0)
+        self.cell = cell
+        shape = np.ceil((hi.max(axis=0) - self.origin) / cell).astype(int) + 1
+        grid = np.full((shape[1], shape[0]), -np.inf)
+        i0 = np.floor((lo - self.origin) / cell).astype(int)
+        i1 = np.floor((hi - self.origin) / cell).astype(int)
+        zmax = tris[:, :, 2].max(axis=1)
+        # most triangles cover one or a few cells; loop over the covered span sizes
+        span = i1 - i0
+        for dx in range(int(span[:, 0].max()) + 1):
+            for dy in range(int(span[:, 1].max()) + 1):
+                sel = (span[:, 0] >= dx) & (span[:, 1] >= dy)
+                np.maximum.at(grid, (i0[sel, 1] + dy, i0[sel, 0] + dx), zmax[sel])
+        self.grid = grid
+
+    def max_over(self, xy: np.ndarray, radius: np.ndarray) -> np.ndarray:
+        """Upper bound of the world's height over the squares ``xy ± radius`` (n,)."""
+        ny, nx = self.grid.shape
+        lo = np.clip(np.floor((xy - radius[:, None] - self.origin) / self.cell).astype(int), 0, [nx - 1, ny - 1])
+        hi = np.clip(np.floor((xy + radius[:, None] - self.origin) / self.cell).astype(int), 0, [nx - 1, ny - 1])
+        out = np.empty(len(xy))
+        for k in range(len(xy)):  # few objects get here: the caller pre-filters by the global max
+            out[k] = self.grid[lo[k, 1] : hi[k, 1] + 1, lo[k, 0] : hi[k, 0] + 1].max()
+        # outside the grid there is no world: keep the clipped bound (conservative)
+        return out
+
+
+class SceneChecker(CollisionChecker):
+    """A CollisionChecker whose backend answers exact per-object queries (see module doc).
+
+    Parameters (all backends): ``stance_tolerance`` (m) how deep a stance foot may be in
+    the ground; ``distance_horizon`` (m) how far signed distances are computed (farther
+    is reported as +inf); ``height_cell`` (m) the broad phase's grid cell;
+    ``contact_margin`` (m) a link nearer the world than this touches it.
+    """
+
+    name = "scene"
+
+    def __init__(
+        self,
+        robot: RobotModel,
+        world: World,
+        stance_tolerance: float = 0.02,
+        distance_horizon: float = 0.1,
+        height_cell: float = 0.25,
+        contact_margin: float = 1e-3,
+    ) -> None:
+        group = f"collision ({self.name})"
+        if not stance_tolerance >= 0:
+            raise ConfigError(f"{group}: stance_tolerance={stance_tolerance}: must be >= 0 (metres)")
+        if not distance_horizon >= 0:
+            raise ConfigError(f"{group}: distance_horizon={distance_horizon}: must be >= 0 (metres)")
+        if not contact_margin >= 0:
+            raise ConfigError(f"{group}: contact_margin={contact_margin}: must be >= 0 (metres)")
+        if not height_cell > 0:
+            raise ConfigError(f"{group}: height_cell={height_cell}: must be > 0 (metres)")
+        self.robot, self.world = robot, world
+        self.stance_tolerance = float(stance_tolerance)
+        self.horizon = max(float(distance_horizon), float(contact_margin))
+        self.contact_margin = float(contact_margin)
+        self.objects: list[tuple[int, Shape]] = [
+            (i, shape) for i, shapes in enumerate(robot.link_shapes()) for shape in shapes
+        ]
+        self.obj_link = np.array([i for i, _ in self.objects])
+        self.obj_local = np.array([s.origin for _, s in self.objects])
+        self.obj_radius = np.array([s.bounding_radius for _, s in self.objects])
+        by_link: dict[int, list[int]] = {}
+        for k, link in enumerate(self.obj_link):
+            by_link.setdefault(int(link), []).append(k)
+        pairs = [(a, b) for i, j in robot.self_collision_pairs for a in by_link[i] for b in by_link[j]]
+        self.obj_pairs = np.array(pairs, dtype=int).reshape(-1, 2)
+        self.meshes = world.meshes
+        self.height = HeightBound(self.meshes, float(height_cell))
+        self.world_top = float(np.max([m.bounds[1, 2] for m in self.meshes])) if self.meshes else -np.inf
+        self.obj_sphere = np.array([s.kind == "sphere" for _, s in self.objects])
+        self.face_normals = [np.asarray(m.face_normals) for m in self.meshes]
+        self.foot_links = set(int(i) for i in robot.foot_index)
+        self.limb_of_foot = {int(i): k for k, i in enumerate(robot.foot_index)}
+
+    # ----- what a backend implements ----------------------------------------------------
+
+    @abstractmethod
+    def _set_poses(self, idx: np.ndarray, poses: np.ndarray) -> None:
+        """Move objects ``idx`` to world transforms ``poses (len(idx), 4, 4)``."""
+
+    @abstractmethod
+    def _pair_depths(self, pairs: np.ndarray) -> np.ndarray:
+        """Penetration depth (>0) of each object pair ``(m, 2)``; 0 where they do not touch."""
+
+    @abstractmethod
+    def _world_distances(self, idx: np.ndarray) -> np.ndarray:
+        """Signed distance of each object in ``idx`` to the world (negative: penetration);
+        +inf beyond ``self.horizon``."""
+
+    def signed_by_normal(self, centre: np.ndarray, distance: float, mesh_index: int, face: int, nearest: np.ndarray) -> float:
+        """Sign an unsigned point-to-mesh ``distance``: negative when ``centre`` lies behind
+        the nearest triangle ``face`` of world mesh ``mesh_index`` (inside / below the ground)."""
+        normal = self.face_normals[mesh_index][face]
+        return -distance if float(np.dot(centre - nearest, normal)) < 0 else distance
+
+    # ----- the check --------------------------------------------------------------------
+
+    def object_poses(self, torso: np.ndarray, q: np.ndarray) -> np.ndarray:
+        return self.robot.link_matrices(torso, q)[self.obj_link] @ self.obj_local
+
+    def check(self, torso: np.ndarray, q: np.ndarray, stance: np.ndarray) -> CollisionReport:
+        stance = np.asarray(stance, dtype=bool).reshape(4)
+        poses = self.object_poses(torso, q)
+        centres = poses[:, :3, 3]
+        # self broad phase: bounding spheres
+        a, b = self.obj_pairs[:, 0], self.obj_pairs[:, 1]
+        gap = np.linalg.norm(centres[a] - centres[b], axis=1) - self.obj_radius[a] - self.obj_radius[b]
+        self_cand = self.obj_pairs[gap < 0]
+        # environment broad phase: global top first, then the height grid
+        clearance = centres[:, 2] - self.obj_radius - self.world_top
+        near = np.flatnonzero(clearance <= self.horizon)
+        if len(near):
+            local = centres[near, 2] - self.obj_radius[near] - self.height.max_over(centres[near, :2], self.obj_radius[near])
+            near = near[local <= self.horizon]
+        moved = np.union1d(self_cand.reshape(-1), near)
+        if len(moved):
+            self._set_poses(moved, poses[moved])
+        self_pairs: set[tuple[str, str]] = set()
+        names = self.robot.link_names
+        depth_self = self._pair_depths(self_cand) if len(self_cand) else np.zeros(0)
+        for (oa, ob), d in zip(self_cand, depth_self, strict=True):
+            if d > 0:
+                la, lb = sorted((int(self.obj_link[oa]), int(self.obj_link[ob])))
+                self_pairs.add((names[la], names[lb]))
+        link_dist: dict[int, float] = {}
+        if len(near):
+            for o, d in zip(near, self._world_distances(near), strict=True):
+                link = int(self.obj_link[o])
+                link_dist[link] = min(link_dist.get(link, np.inf), float(d))
+        env_links, min_env = [], np.inf
+        for link, d in sorted(link_dist.items()):
+            excused = link in self.foot_links and stance[self.limb_of_foot[link]] and d >= -self.stance_tolerance
+            if excused:
+                continue
+            min_env = min(min_env, d)
+            if d < self.contact_margin:  # touching (within the margin) counts: swing feet must clear
+                env_links.append(names[link])
+        return CollisionReport(
+            self_pairs=tuple(sorted(self_pairs)),
+            env_links=tuple(env_links),
+            min_env_distance=float(min_env),
+            extras={
+                "link_env_distance": {names[k]: v for k, v in link_dist.items()},
+                "self_depth": float(depth_self.max()) if len(depth_self) else 0.0,
+            },
+        )
+

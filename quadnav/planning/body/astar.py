@@ -1,0 +1,322 @@
+"""The report's high-level trajectory planner: A* over a torso (x, y, yaw) lattice (section 2.4).
+
+- **Lattice.** States are ``(x0 + i*dx, y0 + j*dy, yaw0 + k*dyaw)`` anchored at the start
+  pose, ``i, j`` covering the world region and ``k`` the full turn (``360 / dyaw_deg`` yaw
+  bins, wrapping). A state is one integer id ``(k * ny + j) * nx + i``.
+- **Successors (Algorithm 1).** Every combination of ``{-1, 0, +1}`` steps of dx, dy and
+  dyaw except staying put: 26 moves. Zero components are included (8-connected in x, y,
+  plus yaw), otherwise no straight line along an axis would exist.
+- **Cost (Algorithm 2).** Entering state q costs ``w_g * (foot cost(q) + step_weight * |move|)``
+  with the foot cost of ``traversability.Traversability`` (sum of the cost map under the
+  four base-state feet; ``inf`` when untraversable) and ``|move|`` the move's length in the
+  metric ``sqrt(w_x dx^2 + w_y dy^2 + w_yaw dyaw^2)``. The report leaves "step-cost"
+  unspecified; a length-proportional one makes straight lines the optimum on flat ground,
+  and makes the heuristic admissible.
+- **Heuristic (Algorithm 3).** ``w_h * sqrt(w_x dx^2 + w_y dy^2 + w_yaw dyaw^2)`` to the
+  goal, yaw wrapped to ±pi. With ``w_h <= w_g * step_weight`` it is admissible and
+  consistent (the foot costs are >= 0, and the metric obeys the triangle inequality),
+  so A* returns the optimal lattice path; the report's 1.0 / 1.0 satisfy this.
+- **Goal (Algorithm 4).** The first popped state whose error (the heuristic's distance,
+  unweighted by w_h) is below ``goal_threshold``; the exact goal pose is appended.
+
+Speed: the foot cost of every lattice state is computed up front in one vectorised pass
+(``Traversability.cost_grid``: ~10 ms for 100k states), the lattice carries a one-state
+border of untraversable states so a successor is one addition of a precomputed offset,
+and the heuristic and goal error are tables over the lattice; the search is
+``planning.search.astar`` in its Python-list mode.
+
+``heuristic: terrain`` (an addition; ``report`` is Algorithm 3 alone) takes the larger of
+Algorithm 3's value and a 2-D Dijkstra cost-to-go over the x-y cells, each entered at its
+cheapest yaw: still a lower bound (so A* stays optimal), but it sees walls, so far fewer
+states are expanded behind obstacles and a walled-off goal fails before any search.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass
+
+import numpy as np
+
+from quadnav.errors import ConfigError, StageFailure
+from quadnav.maps.terrain import TerrainMaps
+from quadnav.planning.body.base import BodyPath, BodyPlanner
+from quadnav.planning.body.traversability import (
+    StateCostConfig,
+    check_number,
+    wrap_angle,
+)
+from quadnav.planning.search import EXPANSION_BUDGET, TIME_BUDGET, astar
+from quadnav.world.world import Pose2, Region
+
+# the 26 moves of Algorithm 1: every (di, dj, dk) in {-1, 0, 1}^3 but (0, 0, 0)
+MOVES = np.array(
+    [
+        (di, dj, dk)
+        for dk in (-1, 0, 1)
+        for dj in (-1, 0, 1)
+        for di in (-1, 0, 1)
+        if (di, dj, dk) != (0, 0, 0)
+    ],
+    dtype=np.int64,
+)
+HEURISTICS = ("report", "terrain")
+
+
+@dataclass
+class AStarBodyPlannerConfig(StateCostConfig):
+    """``planner/body=astar`` (conf/planner/body/astar.yaml documents each key)."""
+
+    dx: float = 0.1  # lattice step in x (m)
+    dy: float = 0.1  # lattice step in y (m)
+    dyaw_deg: float = 22.5  # lattice step in yaw (degrees); 360 / dyaw_deg must be an integer
+    w_h: float = 1.0  # the report's heuristic weight
+    goal_threshold: float = 0.25  # goal reached when the metric error is below this
+    max_expansions: int = 500_000  # expansion budget, then no_body_path
+    time_budget_s: float = 5.0  # wall-clock budget, then no_body_path
+    heuristic: str = "terrain"  # "report" (Algorithm 3) or "terrain" (also a 2-D Dijkstra bound)
+    max_lattice_states: int = 20_000_000  # refuse lattices bigger than this (memory)
+
+    def __post_init__(self) -> None:
+        super().__post_init__()
+        check_number("dx", self.dx, "metres")
+        check_number("dy", self.dy, "metres")
+        check_number("dyaw_deg", self.dyaw_deg, "degrees")
+        bins = 360.0 / self.dyaw_deg
+        if abs(bins - round(bins)) > 1e-6 or round(bins) < 1:
+            raise ConfigError(
+                f"planner.body.dyaw_deg={self.dyaw_deg}: 360 / dyaw_deg must be a whole number "
+                "of yaw bins (e.g. 22.5, 30, 45, 90)"
+            )
+        check_number("w_h", self.w_h, "weight", strict=False)
+        check_number("goal_threshold", self.goal_threshold, "metric units")
+        check_number("max_expansions", self.max_expansions, "expansions", minimum=1, strict=False)
+        check_number("time_budget_s", self.time_budget_s, "seconds")
+        if self.heuristic not in HEURISTICS:
+            raise ConfigError(
+                f"planner.body.heuristic={self.heuristic}: must be one of {', '.join(HEURISTICS)}"
+            )
+        check_number(
+            "max_lattice_states", self.max_lattice_states, "states", minimum=1, strict=False
+        )
+        self.max_expansions = int(self.max_expansions)
+
+    @property
+    def n_yaw(self) -> int:
+        return int(round(360.0 / self.dyaw_deg))
+
+
+@dataclass(frozen=True)
+class Lattice:
+    """The (x, y, yaw) lattice of one plan: axes anchored at the start pose.
+
+    The x and y axes carry one extra state beyond the region on each side: the planner
+    makes these border states untraversable, so successors never need a bounds test.
+    """
+
+    xs: np.ndarray  # (nx,) world x of column i
+    ys: np.ndarray  # (ny,)
+    yaws: np.ndarray  # (n_yaw,) unwrapped yaw of bin k (start yaw + k * dyaw)
+
+    @classmethod
+    def around(cls, start: Pose2, region: Region, dx: float, dy: float, n_yaw: int) -> Lattice:
+        xmin, ymin, xmax, ymax = region
+
+        def axis(s: float, lo: float, hi: float, d: float) -> np.ndarray:
+            below = int(math.floor((s - lo) / d + 1e-9))
+            above = int(math.floor((hi - s) / d + 1e-9))
+            return s + d * np.arange(-below - 1, above + 2)
+
+        yaws = start[2] + (2 * np.pi / n_yaw) * np.arange(n_yaw)
+        return cls(axis(start[0], xmin, xmax, dx), axis(start[1], ymin, ymax, dy), yaws)
+
+    @property
+    def shape(self) -> tuple[int, int, int]:
+        return len(self.yaws), len(self.ys), len(self.xs)
+
+    @property
+    def size(self) -> int:
+        return len(self.yaws) * len(self.ys) * len(self.xs)
+
+    def ids(self, i, j, k) -> np.ndarray:
+        return (np.asarray(k) * len(self.ys) + j) * len(self.xs) + i
+
+    def ijk(self, ids) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        k, rest = np.divmod(np.asarray(ids), len(self.ys) * len(self.xs))
+        j, i = np.divmod(rest, len(self.xs))
+        return i, j, k
+
+    def poses(self, ids) -> np.ndarray:
+        i, j, k = self.ijk(ids)
+        return np.column_stack([self.xs[i], self.ys[j], self.yaws[k]])
+
+    def index_of(self, pose: Pose2) -> int:
+        """Id of the lattice state nearest to ``pose`` (clipped to the lattice)."""
+        n_yaw, ny, nx = self.shape
+        dx = self.xs[1] - self.xs[0] if nx > 1 else 1.0
+        dy = self.ys[1] - self.ys[0] if ny > 1 else 1.0
+        i = int(np.clip(np.rint((pose[0] - self.xs[0]) / dx), 0, nx - 1))
+        j = int(np.clip(np.rint((pose[1] - self.ys[0]) / dy), 0, ny - 1))
+        k = int(np.rint(wrap_angle(pose[2] - self.yaws[0]) / (2 * np.pi / n_yaw))) % n_yaw
+        return int(self.ids(i, j, k))
+
+
+class AStarBodyPlanner(BodyPlanner):
+    """The report's A* body planner; keyword arguments are ``AStarBodyPlannerConfig``'s."""
+
+    def __init__(self, **params) -> None:
+        self.cfg = AStarBodyPlannerConfig(**params)
+
+    def plan(
+        self, maps: TerrainMaps, region: Region, base_state: np.ndarray, start: Pose2, goal: Pose2
+    ) -> BodyPath:
+        t0 = time.perf_counter()
+        cfg = self.cfg
+        start = tuple(float(v) for v in start)
+        goal = tuple(float(v) for v in goal)
+        trav = cfg.traversability(maps, base_state)
+        for status, pose in (("invalid_start", start), ("invalid_goal", goal)):
+            if not math.isfinite(trav.cost_one(*pose)):
+                name, why = status.split("_")[1], trav.why_untraversable(*pose)
+                raise StageFailure(
+                    status,
+                    f"the {name} pose {list(pose)} is untraversable: {why}",
+                    hl_search_s=time.perf_counter() - t0,
+                    hl_expansions=0,
+                )
+        lat = Lattice.around(start, region, cfg.dx, cfg.dy, cfg.n_yaw)
+        if lat.size > cfg.max_lattice_states:
+            raise ConfigError(
+                f"planner.body: the lattice has {lat.size} states > max_lattice_states="
+                f"{cfg.max_lattice_states}; raise dx, dy or dyaw_deg, or max_lattice_states"
+            )
+        err = self._goal_error(lat, goal)
+        if err.min() >= cfg.goal_threshold:
+            raise StageFailure(
+                "no_body_path",
+                f"no lattice state lies within goal_threshold={cfg.goal_threshold} of the goal "
+                f"(closest {float(err.min()):.3g}); raise goal_threshold or refine the lattice",
+                hl_search_s=time.perf_counter() - t0,
+                hl_expansions=0,
+            )
+        foot_cost = trav.cost_grid(lat.xs, lat.ys, lat.yaws)
+        foot_cost[:, [0, -1], :] = np.inf  # the border outside the region
+        foot_cost[:, :, [0, -1]] = np.inf
+        h = cfg.w_h * err
+        if cfg.heuristic == "terrain":
+            bound = cfg.w_h * self._terrain_bound(lat, foot_cost, goal)  # (ny, nx), every yaw
+            h = np.maximum(h.reshape(lat.shape), bound[None]).ravel()
+        s0 = lat.index_of(start)
+        if not math.isfinite(h[s0]):
+            raise StageFailure(
+                "no_body_path",
+                "the goal is cut off: no chain of traversable x-y cells joins start and goal "
+                "(2-D bound of heuristic=terrain)",
+                hl_search_s=time.perf_counter() - t0,
+                hl_expansions=0,
+            )
+        with np.errstate(invalid="ignore"):  # w_g = 0 times inf
+            entry = np.where(np.isfinite(foot_cost), cfg.w_g * foot_cost, np.inf).ravel()
+        threshold = cfg.goal_threshold
+        result = astar(
+            s0,
+            self._successors(lat, entry),
+            h,
+            lambda s: err[s] < threshold,
+            n_states=lat.size,
+            lists=True,
+            max_expansions=cfg.max_expansions,
+            time_budget_s=max(cfg.time_budget_s - (time.perf_counter() - t0), 0.0),
+        )
+        if not result.found:
+            why = {
+                EXPANSION_BUDGET: f"max_expansions={cfg.max_expansions} ran out",
+                TIME_BUDGET: f"time_budget_s={cfg.time_budget_s} ran out",
+            }.get(result.status, "every reachable lattice state was expanded: the goal is cut off")
+            raise StageFailure(
+                "no_body_path",
+                f"A* found no body path after {result.expansions} expansions: {why}",
+                hl_search_s=time.perf_counter() - t0,
+                hl_expansions=result.expansions,
+            )
+        poses = lat.poses(result.path)
+        cost = result.cost
+        last = poses[-1]
+        d = np.array([goal[0] - last[0], goal[1] - last[1], wrap_angle(goal[2] - last[2])])
+        if np.any(np.abs(d) > 1e-9):
+            step = math.sqrt(float(np.dot(cfg.metric, d * d)))
+            cost += cfg.w_g * (trav.cost_one(*goal) + cfg.step_weight * step)
+            poses = np.vstack([poses, goal])
+        poses[:, 2] = wrap_angle(poses[:, 2])
+        return BodyPath(poses, float(cost), result.expansions, time.perf_counter() - t0)
+
+    def _goal_error(self, lat: Lattice, goal: Pose2) -> np.ndarray:
+        """Algorithm 4's error of every lattice state, flat by id (the heuristic: w_h times it)."""
+        cfg = self.cfg
+        ex = cfg.w_x * (lat.xs - goal[0]) ** 2
+        ey = cfg.w_y * (lat.ys - goal[1]) ** 2
+        eyaw = cfg.w_yaw * wrap_angle(lat.yaws - goal[2]) ** 2
+        return np.sqrt(eyaw[:, None, None] + ey[None, :, None] + ex[None, None, :]).ravel()
+
+    def _move_costs(self) -> tuple[np.ndarray, np.ndarray]:
+        """(metric length of each of the 26 moves, its x-y part)."""
+        cfg = self.cfg
+        dxy2 = cfg.w_x * (MOVES[:, 0] * cfg.dx) ** 2 + cfg.w_y * (MOVES[:, 1] * cfg.dy) ** 2
+        dyaw2 = cfg.w_yaw * (MOVES[:, 2] * math.radians(cfg.dyaw_deg)) ** 2
+        return np.sqrt(dxy2 + dyaw2), np.sqrt(dxy2)
+
+    def _successors(self, lat: Lattice, entry: np.ndarray):
+        """``s -> (ids, costs)`` over the 26 moves; ``entry`` is w_g * foot cost by id."""
+        n_yaw, ny, nx = lat.shape
+        plane = ny * nx
+        k = np.arange(n_yaw)[:, None]
+        # id offset of each move from a state in yaw bin k (the yaw wraps, x and y never
+        # leave the lattice from a traversable state thanks to the untraversable border)
+        offsets = ((k + MOVES[:, 2]) % n_yaw - k) * plane + MOVES[:, 1] * nx + MOVES[:, 0]
+        # Python lists: 26 neighbours are too few for numpy's per-call overhead to pay off
+        move_cost = (self.cfg.w_g * self.cfg.step_weight * self._move_costs()[0]).tolist()
+        offsets_list = offsets.tolist()
+        entry_list = entry.tolist()
+
+        def successors(s: int) -> tuple[list[int], list[float]]:
+            ids = [s + d for d in offsets_list[s // plane]]
+            return ids, [entry_list[i] + m for i, m in zip(ids, move_cost, strict=True)]
+
+        return successors
+
+    def _terrain_bound(self, lat: Lattice, foot_cost: np.ndarray, goal: Pose2) -> np.ndarray:
+        """(ny, nx) lower bound on the cost-to-go: Dijkstra over x-y cells, each entered at
+        its cheapest yaw, with the moves' x-y length (both never exceed the 3-D costs)."""
+        from scipy.sparse import coo_matrix
+        from scipy.sparse.csgraph import dijkstra
+
+        cfg = self.cfg
+        n_yaw, ny, nx = lat.shape
+        cheapest = foot_cost.min(axis=0)
+        flat = np.arange(ny * nx).reshape(ny, nx)
+        rows, cols, weights = [], [], []
+        for di, dj in [(di, dj) for dj in (-1, 0, 1) for di in (-1, 0, 1) if (di, dj) != (0, 0)]:
+            step = math.sqrt(cfg.w_x * (di * cfg.dx) ** 2 + cfg.w_y * (dj * cfg.dy) ** 2)
+            src = flat[max(0, -dj) : ny - max(0, dj), max(0, -di) : nx - max(0, di)]
+            dst = src + dj * nx + di
+            c = cheapest.ravel()[dst]
+            ok = np.isfinite(c)
+            # reversed edges (dst -> src), so one Dijkstra from the goal gives cost-to-go;
+            # a tiny floor keeps zero-cost edges (scipy drops explicit zeros)
+            w = cfg.w_g * (c[ok] + cfg.step_weight * step)
+            rows.append(dst[ok])
+            cols.append(src[ok])
+            weights.append(np.maximum(w, 1e-12))
+        graph = coo_matrix(
+            (np.concatenate(weights), (np.concatenate(rows), np.concatenate(cols))),
+            shape=(ny * nx, ny * nx),
+        ).tocsr()
+        gx, gy = np.meshgrid(lat.xs, lat.ys)
+        near = np.sqrt(cfg.w_x * (gx - goal[0]) ** 2 + cfg.w_y * (gy - goal[1]) ** 2)
+        goals = np.flatnonzero(near.ravel() < cfg.goal_threshold)
+        if len(goals) == 0:
+            return np.zeros((ny, nx))
+        dist = dijkstra(graph, directed=True, indices=goals, min_only=True)
+        slack = 1e-12 * ny * nx  # undo the floors' largest possible sum
+        return np.where(np.isfinite(dist), np.maximum(dist - slack, 0.0), np.inf).reshape(ny, nx)

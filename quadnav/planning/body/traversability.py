@@ -1,0 +1,329 @@
+"""The torso-state cost and validity test shared by every body planner (report Algorithm 2).
+
+A torso state (x, y, yaw) puts the four feet at the robot's base state rotated by yaw and
+shifted to (x, y). Its foot cost is the sum of the foothold cost map (bilinear) at those
+four points; the planners' step cost is ``w_g * (foot cost + step_weight * move length)``.
+
+A state is untraversable (foot cost ``inf``) when
+
+1. a foot is outside the map or over an unknown (NaN) cost cell (the report),
+2. a foot's cost is above ``cost_threshold`` (the report),
+3. *(addition)* the four feet's heights (nearest height cell) spread more than
+   ``max_height_spread_m``: the cost map only sees slope, so the flat top of a 0.8 m box
+   costs 0 and the report's test would let one foot stand on it while the others stay on
+   the ground; a leg reaches only so far up or down;
+4. *(addition, optional)* the ground under the torso (centre and the midpoints towards
+   each foot) rises more than ``body_clearance_m`` above the feet's mean height: a box
+   narrow enough to fit between the feet would otherwise pass under the torso.
+
+``cost`` is the vectorised form (any array shapes, one ``value_at`` call for all feet),
+``cost_one`` the scalar form for per-state callbacks (OMPL's validity checker), 10x faster
+than a numpy call on one state and equal to ``cost`` to rounding.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from quadnav.errors import ConfigError, InputError
+from quadnav.maps.terrain import TerrainMaps
+
+
+def wrap_angle(a):
+    """Angle(s) wrapped to [-pi, pi) (floats or arrays)."""
+    return (a + np.pi) % (2 * np.pi) - np.pi
+
+
+def check_number(key: str, value, unit: str, minimum: float = 0.0, strict: bool = True) -> float:
+    """``value`` as a float, or a ConfigError naming ``planner.body.<key>``."""
+    try:
+        v = float(value)
+    except (TypeError, ValueError):
+        v = math.nan
+    if not (math.isfinite(v) and (v > minimum if strict else v >= minimum)):
+        bound = f"> {minimum:g}" if strict else f">= {minimum:g}"
+        raise ConfigError(f"planner.body.{key}={value}: must be a finite number {bound} ({unit})")
+    return v
+
+
+@dataclass
+class StateCostConfig:
+    """The state-cost and validity keys every body planner shares (report Algorithm 2)."""
+
+    w_g: float = 1.0  # the report's travelling weight (multiplies every step cost)
+    step_weight: float = 1.0  # step cost per unit of weighted move length (metric below)
+    w_x: float = 1.0  # metric weights of x, y (per m^2) and yaw (per rad^2)
+    w_y: float = 1.0
+    w_yaw: float = 1.0
+    cost_threshold: float = 0.9  # a foot over a cost above this is untraversable
+    max_height_spread_m: float | None = 0.3  # feet's height range limit (None: off)
+    body_clearance_m: float | None = 0.3  # ground rise under the torso limit (None: off)
+
+    def __post_init__(self) -> None:
+        check_number("w_g", self.w_g, "weight", strict=False)
+        check_number("step_weight", self.step_weight, "weight", strict=False)
+        for key in ("w_x", "w_y", "w_yaw"):
+            check_number(key, getattr(self, key), "metric weight", strict=False)
+        check_number("cost_threshold", self.cost_threshold, "normalised cost", strict=False)
+        if self.max_height_spread_m is not None:
+            check_number("max_height_spread_m", self.max_height_spread_m, "metres")
+        if self.body_clearance_m is not None:
+            check_number("body_clearance_m", self.body_clearance_m, "metres")
+
+    @property
+    def metric(self) -> tuple[float, float, float]:
+        return (self.w_x, self.w_y, self.w_yaw)
+
+    def traversability(self, maps: TerrainMaps, base_state: np.ndarray) -> Traversability:
+        return Traversability(
+            maps, base_state, self.cost_threshold, self.max_height_spread_m, self.body_clearance_m
+        )
+
+
+class Traversability:
+    """Foot cost and validity of torso states on one set of maps (see the module docstring).
+
+    Receives the TerrainMaps (``cost`` and ``height`` are read) and the ``(4, 2)`` base
+    state; the thresholds are the planner's config. Raises ``InputError`` for a base state
+    of the wrong shape.
+    """
+
+    def __init__(
+        self,
+        maps: TerrainMaps,
+        base_state: np.ndarray,
+        cost_threshold: float = 0.9,
+        max_height_spread_m: float | None = 0.3,
+        body_clearance_m: float | None = None,
+    ) -> None:
+        base = np.asarray(base_state, dtype=np.float64)
+        if base.shape != (4, 2) or not np.all(np.isfinite(base)):
+            raise InputError(f"base_state must be a finite (4, 2) array, got shape {base.shape}")
+        self.base = base
+        self.cost_map = maps.cost
+        self.height_map = maps.height
+        self.cost_threshold = float(cost_threshold)
+        self.max_spread = None if max_height_spread_m is None else float(max_height_spread_m)
+        self.clearance = None if body_clearance_m is None else float(body_clearance_m)
+        # ground points under the torso: its centre and halfway towards each foot
+        self.body_pts = np.vstack([np.zeros((1, 2)), 0.5 * base])
+        self._lists: tuple[list[float], list[float]] | None = None  # see _scalar_lists
+        self._cost_frame = self._frame(self.cost_map)
+        self._height_frame = self._frame(self.height_map)
+        self._base_list = self.base.tolist()
+        self._body_list = self.body_pts.tolist()
+
+    # ---- vectorised -----------------------------------------------------------------------
+    def feet(self, x, y, yaw) -> tuple[np.ndarray, np.ndarray]:
+        """World x and y of the four feet, each of shape ``broadcast(x, y, yaw) + (4,)``."""
+        return self._rotate(self.base, x, y, yaw)
+
+    def _rotate(self, pts: np.ndarray, x, y, yaw) -> tuple[np.ndarray, np.ndarray]:
+        x, y, yaw = (np.asarray(v, dtype=np.float64)[..., None] for v in (x, y, yaw))
+        c, s = np.cos(yaw), np.sin(yaw)
+        return x + c * pts[:, 0] - s * pts[:, 1], y + s * pts[:, 0] + c * pts[:, 1]
+
+    def _heights(self, px: np.ndarray, py: np.ndarray) -> np.ndarray:
+        """Nearest-cell height (NaN outside the map): no height borrowed across a box edge."""
+        hm = self.height_map
+        ny, nx = hm.shape
+        ix = np.clip(np.rint((px - hm.origin[0]) / hm.resolution).astype(np.int64), 0, nx - 1)
+        iy = np.clip(np.rint((py - hm.origin[1]) / hm.resolution).astype(np.int64), 0, ny - 1)
+        return np.where(hm.contains(px, py), hm.data[iy, ix], np.nan)
+
+    def cost(self, x, y, yaw) -> np.ndarray:
+        """Foot cost (the cost map summed at the four feet) per state; ``inf``: untraversable."""
+        fx, fy = self.feet(x, y, yaw)
+        foot_cost = self.cost_map.value_at(fx, fy, outside=np.nan)
+        bad = ~np.all(foot_cost <= self.cost_threshold, axis=-1)  # NaN compares False
+        if self.max_spread is not None or self.clearance is not None:
+            hz = self._heights(fx, fy)
+            if self.max_spread is not None:
+                bad |= ~(np.max(hz, axis=-1) - np.min(hz, axis=-1) <= self.max_spread)
+            if self.clearance is not None:
+                bx, by = self._rotate(self.body_pts, x, y, yaw)
+                rise = np.max(self._heights(bx, by), axis=-1) - np.mean(hz, axis=-1)
+                bad |= ~(rise <= self.clearance)
+        return np.where(bad, np.inf, foot_cost.sum(axis=-1))
+
+    def cost_grid(self, xs: np.ndarray, ys: np.ndarray, yaws: np.ndarray) -> np.ndarray:
+        """``cost`` of every state of the lattice ``xs`` x ``ys`` x ``yaws``: ``(n_yaw, ny, nx)``.
+
+        Equal to ``cost`` on the meshgrid, but much faster: for one yaw and one foot the
+        feet sit on a shifted copy of the x-y lattice, so the cell indices and bilinear
+        weights are 1-D outer sums (one numpy call per yaw for all feet together).
+        """
+        xs, ys = np.asarray(xs, np.float64), np.asarray(ys, np.float64)
+        out = np.empty((len(yaws), len(ys), len(xs)))
+        for k, yaw in enumerate(np.asarray(yaws, np.float64).tolist()):
+            c, s = math.cos(yaw), math.sin(yaw)
+            fx = xs + (c * self.base[:, :1] - s * self.base[:, 1:])  # (4, nx)
+            fy = ys + (s * self.base[:, :1] + c * self.base[:, 1:])  # (4, ny)
+            v = self._bilinear_grid(fx, fy)  # (4, ny, nx)
+            bad = ~np.all(v <= self.cost_threshold, axis=0)
+            if self.max_spread is not None or self.clearance is not None:
+                z = self._height_grid(fx, fy)
+                if self.max_spread is not None:
+                    bad |= ~(z.max(axis=0) - z.min(axis=0) <= self.max_spread)
+                if self.clearance is not None:
+                    bx = xs + (c * self.body_pts[:, :1] - s * self.body_pts[:, 1:])
+                    by = ys + (s * self.body_pts[:, :1] + c * self.body_pts[:, 1:])
+                    rise = self._height_grid(bx, by).max(axis=0) - z.mean(axis=0)
+                    bad |= ~(rise <= self.clearance)
+            out[k] = np.where(bad, np.inf, v.sum(axis=0))
+        return out
+
+    def _axis(self, grid, v: np.ndarray, axis: int) -> tuple[np.ndarray, np.ndarray]:
+        """Per-axis (fractional index clipped as in value_at, inside-the-map mask)."""
+        lo, hi = grid.bounds[axis], grid.bounds[axis + 2]
+        h = 0.5 * grid.resolution
+        n = grid.shape[1 - axis]
+        f = np.clip((v - grid.origin[axis]) / grid.resolution, 0.0, n - 1.0)
+        return f, (v >= lo - h) & (v <= hi + h)
+
+    @staticmethod
+    def _take(data: np.ndarray, iy: np.ndarray, ix: np.ndarray) -> np.ndarray:
+        """``data[iy[p, j], ix[p, i]]`` as ``(P, ny, nx)`` (one flat gather of just those cells)."""
+        return data.ravel()[(iy * data.shape[1])[:, :, None] + ix[:, None, :]]
+
+    @staticmethod
+    def _mask(v: np.ndarray, inx: np.ndarray, iny: np.ndarray) -> np.ndarray:
+        if inx.all() and iny.all():
+            return v
+        return np.where(iny[:, :, None] & inx[:, None, :], v, np.nan)
+
+    def _bilinear_grid(self, fx_w: np.ndarray, fy_w: np.ndarray) -> np.ndarray:
+        """Bilinear cost at (fx_w[p, i], fy_w[p, j]): ``(P, ny, nx)``, value_at's maths."""
+        cm = self.cost_map
+        ny, nx = cm.shape
+        fx, inx = self._axis(cm, fx_w, 0)
+        fy, iny = self._axis(cm, fy_w, 1)
+        ix0 = np.minimum(np.floor(fx).astype(np.int64), nx - 2)
+        iy0 = np.minimum(np.floor(fy).astype(np.int64), ny - 2)
+        tx, ty = (fx - ix0)[:, None, :], (fy - iy0)[:, :, None]
+        v00, v01 = self._take(cm.data, iy0, ix0), self._take(cm.data, iy0, ix0 + 1)
+        v10, v11 = self._take(cm.data, iy0 + 1, ix0), self._take(cm.data, iy0 + 1, ix0 + 1)
+        v = (v00 * (1 - tx) + v01 * tx) * (1 - ty) + (v10 * (1 - tx) + v11 * tx) * ty
+        return self._mask(v, inx, iny)
+
+    def _height_grid(self, px: np.ndarray, py: np.ndarray) -> np.ndarray:
+        """Nearest-cell height at the points (px[p, i], py[p, j]): ``(P, ny, nx)``."""
+        hm = self.height_map
+        ny, nx = hm.shape
+        _, inx = self._axis(hm, px, 0)
+        _, iny = self._axis(hm, py, 1)
+        ix = np.clip(np.rint((px - hm.origin[0]) / hm.resolution).astype(np.int64), 0, nx - 1)
+        iy = np.clip(np.rint((py - hm.origin[1]) / hm.resolution).astype(np.int64), 0, ny - 1)
+        return self._mask(self._take(hm.data, iy, ix), inx, iny)
+
+    # ---- scalar ---------------------------------------------------------------------------
+    def _scalar_lists(self) -> tuple[list[float], list[float]]:
+        """The cost and height cells as flat Python lists (indexed ~5x faster than numpy
+        items), made on the first scalar query: the vectorised paths never need them."""
+        if self._lists is None:
+            self._lists = (
+                np.asarray(self.cost_map.data, dtype=np.float64).ravel().tolist(),
+                np.asarray(self.height_map.data, dtype=np.float64).ravel().tolist(),
+            )
+        return self._lists
+
+    def cost_one(self, x: float, y: float, yaw: float) -> float:
+        """``cost`` for one state, in plain Python (the OMPL callbacks call it per state)."""
+        if self._lists is None:
+            self._scalar_lists()
+        c, s = math.cos(yaw), math.sin(yaw)
+        total = 0.0
+        zs = []
+        for bx, by in self._base_list:
+            px, py = x + c * bx - s * by, y + s * bx + c * by
+            v = self._bilinear_one(px, py)
+            if not v <= self.cost_threshold:  # NaN, outside or too costly
+                return math.inf
+            total += v
+            zs.append(self._height_one(px, py))
+        if self.max_spread is not None and not max(zs) - min(zs) <= self.max_spread:
+            return math.inf
+        if self.clearance is not None:
+            mean_z = sum(zs) / 4.0
+            for bx, by in self._body_list:
+                z = self._height_one(x + c * bx - s * by, y + s * bx + c * by)
+                if not z - mean_z <= self.clearance:
+                    return math.inf
+        return total
+
+    @staticmethod
+    def _frame(grid) -> tuple[float, float, float, int, int, float, float, float, float]:
+        """(origin x, origin y, resolution, nx, ny, x lo, x hi, y lo, y hi) as plain numbers."""
+        xmin, ymin, xmax, ymax = grid.bounds
+        h = 0.5 * grid.resolution
+        ny, nx = grid.shape
+        ox, oy = grid.origin
+        return ox, oy, grid.resolution, nx, ny, xmin - h, xmax + h, ymin - h, ymax + h
+
+    def _bilinear_one(self, px: float, py: float) -> float:
+        ox, oy, res, nx, ny, xlo, xhi, ylo, yhi = self._cost_frame
+        if not (xlo <= px <= xhi and ylo <= py <= yhi):
+            return math.nan
+        fx = min(max((px - ox) / res, 0.0), nx - 1.0)
+        fy = min(max((py - oy) / res, 0.0), ny - 1.0)
+        ix0, iy0 = min(int(fx), nx - 2), min(int(fy), ny - 2)  # fx, fy >= 0: int() is floor
+        tx, ty = fx - ix0, fy - iy0
+        d, k = self._lists[0], iy0 * nx + ix0
+        v00, v01, v10, v11 = d[k], d[k + 1], d[k + nx], d[k + nx + 1]
+        return (v00 * (1 - tx) + v01 * tx) * (1 - ty) + (v10 * (1 - tx) + v11 * tx) * ty
+
+    def _height_one(self, px: float, py: float) -> float:
+        ox, oy, res, nx, ny, xlo, xhi, ylo, yhi = self._height_frame
+        if not (xlo <= px <= xhi and ylo <= py <= yhi):
+            return math.nan
+        ix = min(max(round((px - ox) / res), 0), nx - 1)
+        iy = min(max(round((py - oy) / res), 0), ny - 1)
+        return self._lists[1][iy * nx + ix]
+
+    def why_untraversable(self, x: float, y: float, yaw: float) -> str:
+        """A short reason a state is untraversable (for invalid_start / invalid_goal messages)."""
+        fx, fy = self.feet(x, y, yaw)
+        foot_cost = self.cost_map.value_at(fx, fy, outside=np.nan)
+        if not np.all(self.cost_map.contains(fx, fy)):
+            return "a foot is outside the map"
+        if np.any(np.isnan(foot_cost)):
+            return "a foot is over unknown terrain (NaN cost)"
+        if np.any(foot_cost > self.cost_threshold):
+            worst = float(np.max(foot_cost))
+            return f"a foot's cost {worst:.3g} exceeds cost_threshold={self.cost_threshold}"
+        hz = self._heights(fx, fy)
+        spread = float(np.max(hz) - np.min(hz))
+        if self.max_spread is not None and not spread <= self.max_spread:
+            return (
+                f"the feet's heights spread {spread:.3g} m > max_height_spread_m={self.max_spread}"
+            )
+        if self.clearance is not None:
+            return f"the ground under the torso rises more than body_clearance_m={self.clearance}"
+        return "traversable"
+
+
+def path_cost(
+    trav: Traversability,
+    poses: np.ndarray,
+    w_g: float = 1.0,
+    step_weight: float = 1.0,
+    metric: tuple[float, float, float] = (1.0, 1.0, 1.0),
+) -> float:
+    """The A* cost of a pose sequence: sum over moves of ``w_g * (foot cost of the new
+    state + step_weight * weighted move length)`` (weights ``metric`` = w_x, w_y, w_yaw).
+
+    Both planners report their path's cost with this, so their costs compare directly.
+    """
+    poses = np.asarray(poses, dtype=np.float64)
+    if len(poses) < 2:
+        return 0.0
+    d = np.diff(poses, axis=0)
+    d[:, 2] = wrap_angle(d[:, 2])
+    w = np.asarray(metric, dtype=np.float64)
+    step = np.sqrt((w * d * d).sum(axis=1))
+    return float(
+        w_g * (trav.cost(poses[1:, 0], poses[1:, 1], poses[1:, 2]) + step_weight * step).sum()
+    )

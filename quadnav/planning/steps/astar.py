@@ -1,0 +1,378 @@
+"""The report's step-sequence planner: A* over foothold indices (section 2.5, Algorithms 5-8).
+
+A state is ``(i, j, k, l, leg_to_move)``: scatter-list indices of the four feet (limb order
+1..4) and the limb that moves next. A successor moves that limb to a candidate foothold and
+hands the turn to the next limb of the step order ([3, 2, 4, 1] by default).
+
+What the search does, and where it departs from the report (each departure has a switch):
+
+- **Successors** (Algorithm 5) are only the footholds within the moving limb's reach of the
+  desired foothold, from the scatter list's KD-tree (not a scan of the whole list), and
+  they are scored in one vectorised call. A candidate must pass State-Is-Kinematically-Valid
+  (``validity.py``) and its height must be within ``max_height_diff_m`` of the terrain
+  height under the desired foothold (a leg cannot reach further up or down; the cost map
+  alone does not see a foothold on top of a wall next to the desired one).
+- **Cost** (Algorithm 6): the hybrid cost parabola
+  ``w_x (X_d - X)^2 + w_y (Y_d - Y)^2 + w_c C(X, Y)`` around the desired foothold
+  ``(X_d, Y_d)``, with X along and Y across the desired torso heading (the report's world
+  axes when the robot heads along +x; a lower ``w_y`` makes stepping sideways round a
+  blocked foothold cheaper than overshooting it, which keeps the search narrow), the base-state foot when the torso is shifted along the body path by a
+  distance from the path point closest to the estimated torso (``torso_estimate.py``).
+  The report shifts by dL. Then, as every limb's target is dL ahead of the *mean* of the
+  feet, a crawl settles to steps of 8/5 dL, not the "end effector step distance" dL the
+  report means. With ``phase_correction`` (default) the shift is ``dL (1 - m/4)`` for the
+  m-th limb of the cycle (m = 0..3), which takes out the advance of the mean the cycle's
+  earlier steps made: every step is dL and the stance is square again after each cycle.
+- **Stability** (new; ``w_stability = 0`` reproduces the report): the report notes that its
+  desired footholds ignore the other feet and the gait. A successor pays
+  ``w_stability * max(0, stability_target_m - margin)``, where margin is the signed distance
+  of the torso's planned position inside the triangle of the three feet that hold the
+  robot while the next limb swings (``stance_margin``: the support triangle's centroid, where
+  the crawl gait puts the torso, or the estimated torso). A hinge, not a reward: stances
+  with a wide enough triangle cost nothing, so the search stays as greedy as the report's.
+  The plan reports the minimum margin over the stances it swings a limb from.
+- **Heuristic** (Algorithm 7): ``w_h sqrt(h_wx dx^2 + h_wy dy^2 + h_wyaw dyaw^2)`` of the
+  estimated torso pose to the goal pose.
+- **Goal** (Algorithms 4, 8): the same weighted error below ``goal_threshold``; with
+  ``full_cycle_goal`` (default) also only after a whole number of cycles (the next limb is
+  the first of the step order), so the robot ends standing square on its goal footholds.
+- **Budgets**: ``max_expansions`` and ``max_time_s`` end the search with ``no_step_plan``.
+"""
+
+from __future__ import annotations
+
+import heapq
+import math
+import time
+from dataclasses import dataclass
+
+import numpy as np
+
+from quadnav.errors import ConfigError, StageFailure
+from quadnav.maps.terrain import TerrainMaps
+from quadnav.planning.body.base import BodyPath
+from quadnav.planning.steps.base import FootstepPlan, StepPlanner
+from quadnav.planning.steps.path_track import PathTrack
+from quadnav.planning.steps.stability import centroid_margin_moved, support_margin
+from quadnav.planning.steps.torso_estimate import base_state_feet, estimate_torso, wrap_angle
+from quadnav.planning.steps.validity import move_is_valid
+from quadnav.robot.spec import Reach, RobotSpec
+from quadnav.world.world import Pose2
+
+
+@dataclass
+class AStarStepPlannerConfig:
+    """The parameters of ``conf/planner/steps/astar.yaml`` (see there for each one's meaning)."""
+
+    dl: float = 0.175
+    phase_correction: bool = True
+    successor_radius: float | None = None
+    w_x: float = 20.0
+    w_y: float = 5.0
+    w_c: float = 1.0
+    w_stability: float = 1.0
+    stability_target_m: float = 0.2
+    stability_point: str = "support_centroid"
+    w_h: float = 2.0
+    heuristic: str = "path"
+    h_step_cost: bool = True
+    h_wx: float = 1.0
+    h_wy: float = 1.0
+    h_wyaw: float = 1.0
+    goal_threshold: float = 0.1
+    full_cycle_goal: bool = True
+    max_height_diff_m: float = 0.3
+    max_start_snap_m: float = 0.2
+    max_expansions: int = 20000
+    max_time_s: float = 5.0
+
+
+STABILITY_POINTS = ("support_centroid", "torso")
+HEURISTICS = ("path", "report")
+
+
+def stance_margin(feet_xy: np.ndarray, swing_leg: np.ndarray | int, point: str) -> np.ndarray:
+    """Support margin of stances ``(..., 4, 2)`` for the swing of ``swing_leg``.
+
+    ``point`` is where the torso is taken to be during the swing: ``torso`` the estimated
+    torso of the stance (mean of the four feet; 0 on the diagonal of a square stance, so a
+    crawl that does not shift its torso has no margin), ``support_centroid`` the centroid of
+    the three stance feet, where a crawl gait shifts the torso before it lifts a foot (the
+    margin then measures how wide the support triangle is: about 0.3 m in robosimian's base
+    state, less when a foot is staggered or far to the side).
+    """
+    f = np.asarray(feet_xy, dtype=np.float64)[..., :2]
+    if point == "torso":
+        p = f.mean(axis=-2)
+    else:
+        swing = np.broadcast_to(np.asarray(swing_leg) - 1, f.shape[:-2])
+        p = (f.sum(axis=-2) - np.take_along_axis(f, swing[..., None, None], axis=-2)[..., 0, :]) / 3.0
+    return support_margin(f, swing_leg, p)
+
+
+class AStarStepPlanner(StepPlanner):
+    """A* over foothold indices; see the module docstring for the search."""
+
+    def __init__(self, **params) -> None:
+        unknown = set(params) - set(AStarStepPlannerConfig.__dataclass_fields__)
+        if unknown:
+            raise ConfigError(f"planner.steps: unknown parameter(s) {sorted(unknown)}")
+        self.cfg = AStarStepPlannerConfig(**params)
+        self._validate(self.cfg)
+
+    @staticmethod
+    def _validate(c: AStarStepPlannerConfig) -> None:
+        def need(key: str, ok: bool, what: str) -> None:
+            if not ok:
+                raise ConfigError(f"planner.steps.{key}={getattr(c, key)}: {what}")
+
+        positive = (
+            "dl",
+            "goal_threshold",
+            "max_height_diff_m",
+            "max_start_snap_m",
+            "max_time_s",
+            "w_h",
+        )
+        for key in positive:
+            v = getattr(c, key)
+            need(key, isinstance(v, int | float) and math.isfinite(v) and v > 0, "must be > 0")
+        for key in (
+            "w_x",
+            "w_y",
+            "w_c",
+            "w_stability",
+            "h_wx",
+            "h_wy",
+            "h_wyaw",
+            "stability_target_m",
+        ):
+            v = getattr(c, key)
+            need(key, isinstance(v, int | float) and math.isfinite(v) and v >= 0, "must be >= 0")
+        need(
+            "max_expansions",
+            isinstance(c.max_expansions, int) and c.max_expansions > 0,
+            "must be an integer > 0",
+        )
+        need("heuristic", c.heuristic in HEURISTICS, f"must be one of {', '.join(HEURISTICS)}")
+        need("stability_point", c.stability_point in STABILITY_POINTS, f"must be one of {', '.join(STABILITY_POINTS)}")
+        if c.successor_radius is not None:
+            r = c.successor_radius
+            need(
+                "successor_radius",
+                math.isfinite(r) and r > 0,
+                "must be > 0 (metres) or null for the robot's reach",
+            )
+
+    # ---- the stage ------------------------------------------------------------------------
+    def plan(
+        self,
+        maps: TerrainMaps,
+        body_path: BodyPath,
+        robot: RobotSpec,
+        reach: Reach,
+        start: Pose2,
+        goal: Pose2,
+    ) -> FootstepPlan:
+        """Plan the footstep sequence along ``body_path`` from ``start`` to ``goal``.
+
+        Returns a FootstepPlan whose final stance puts the estimated torso within
+        ``goal_threshold`` of ``goal``; raises ``StageFailure("no_step_plan", ...)`` with
+        ``step_search_s`` and ``step_expansions`` when the start cannot be stood on, the
+        search space runs out or a budget is spent.
+        """
+        t0 = time.perf_counter()
+        c = self.cfg
+        scatter = maps.scatter
+        order = tuple(int(x) for x in robot.step_order)
+        if sorted(order) != [1, 2, 3, 4]:
+            raise ConfigError(f"robot.step_order={list(order)}: must be a permutation of 1, 2, 3, 4")
+
+        def fail(msg: str, expansions: int = 0) -> StageFailure:
+            return StageFailure(
+                "no_step_plan", msg, step_search_s=time.perf_counter() - t0, step_expansions=expansions
+            )
+
+        if len(scatter) == 0:
+            raise fail("the scatter list is empty: no foothold is cheap enough to stand on")
+        base = robot.base_state
+        base_l = base.tolist()
+        pair = np.asarray(reach.pair_distance, dtype=np.float64)
+        radius = (
+            [float(c.successor_radius)] * 4
+            if c.successor_radius is not None
+            else [float(r) for r in reach.foot_radius]
+        )
+        track = PathTrack(body_path.poses)
+        xy, z, cost_c = scatter.xy, scatter.points[:, 2], scatter.cost
+        tree = scatter.tree
+        gx, gy, gyaw = (float(v) for v in goal)
+        path_heuristic = c.heuristic == "path"
+        w_h = c.w_h + (self._expected_step_cost(scatter, track) * 4.0 / c.dl if c.h_step_cost else 0.0)
+
+        def goal_err(tx: float, ty: float, tyaw: float) -> float:
+            dyaw = (tyaw - gyaw + math.pi) % (2.0 * math.pi) - math.pi
+            return math.sqrt(c.h_wx * (tx - gx) ** 2 + c.h_wy * (ty - gy) ** 2 + c.h_wyaw * dyaw**2)
+
+        def heuristic(tx: np.ndarray, ty: np.ndarray, tyaw: np.ndarray, near: tuple | None = None) -> np.ndarray:
+            """Algorithm 7 on torso poses; ``near`` = (s, x, y, tangent) of a projected torso close by."""
+            dyaw = wrap_angle(tyaw - gyaw)
+            if path_heuristic:  # remaining length of the body path from the torso's closest point
+                if near is None:
+                    s = track.project(np.column_stack([tx, ty]))
+                else:  # a successor's torso moves a few cm: project along the parent's tangent
+                    s0, x0_, y0_, (ux, uy) = near
+                    s = np.clip(s0 + (tx - x0_) * ux + (ty - y0_) * uy, 0.0, track.length)
+                rem = track.length - s
+                return w_h * np.sqrt(c.h_wx * rem**2 + c.h_wyaw * dyaw**2)
+            return w_h * np.sqrt(c.h_wx * (tx - gx) ** 2 + c.h_wy * (ty - gy) ** 2 + c.h_wyaw * dyaw**2)
+
+        # initial footholds: the scatter points nearest the base-state feet at the start pose
+        start_feet = base_state_feet(base, np.asarray(start, dtype=np.float64))
+        dist, idx0 = scatter.nearest(start_feet)
+        if np.any(dist > c.max_start_snap_m):
+            bad = int(np.argmax(dist)) + 1
+            raise fail(
+                f"no foothold within max_start_snap_m={c.max_start_snap_m} m of limb {bad}'s "
+                f"start position {np.round(start_feet[bad - 1], 3).tolist()} (nearest {dist[bad - 1]:.3f} m)"
+            )
+        pos_of = {leg: m for m, leg in enumerate(order)}
+        # sign with which each foot enters v = (FL - BL) + (FR - BR) (the torso yaw's vector)
+        yaw_sign = (1.0, 1.0, -1.0, -1.0)
+
+        # search nodes live in parallel lists; the heap holds (f, h, node id)
+        keys: list[tuple[int, ...]] = [(*map(int, idx0), order[0])]
+        parent: list[int] = [-1]
+        g_of: list[float] = [0.0]
+        best_g: dict[tuple[int, ...], float] = {keys[0]: 0.0}
+        t_start = estimate_torso(xy[idx0])
+        h0 = float(heuristic(t_start[None, 0], t_start[None, 1], t_start[None, 2])[0])
+        heap: list[tuple[float, float, int]] = [(h0, h0, 0)]
+        closed: set[tuple[int, ...]] = set()
+        expansions = 0
+        while heap:
+            _, _, nid = heapq.heappop(heap)
+            key = keys[nid]
+            if key in closed:
+                continue
+            closed.add(key)
+            leg = key[4]
+            li = leg - 1
+            m = pos_of[leg]
+            feet_idx = list(key[:4])
+            feet = xy[feet_idx]
+            (x0, y0), (x1, y1), (x2, y2), (x3, y3) = feet.tolist()
+            sx, sy = x0 + x1 + x2 + x3, y0 + y1 + y2 + y3
+            vx, vy = x0 - x3 + x1 - x2, y0 - y3 + y1 - y2
+            tx, ty, tyaw = 0.25 * sx, 0.25 * sy, math.atan2(vy, vx)
+            if (not c.full_cycle_goal or m == 0) and goal_err(tx, ty, tyaw) < c.goal_threshold:
+                return self._result(nid, keys, parent, g_of, xy, scatter.xyz, expansions, t0)
+            if expansions >= c.max_expansions:
+                raise fail(f"step search spent max_expansions={c.max_expansions} without reaching the goal", expansions)
+            if time.perf_counter() - t0 > c.max_time_s:
+                raise fail(f"step search spent max_time_s={c.max_time_s} s without reaching the goal", expansions)
+            expansions += 1
+
+            # desired foothold (Algorithm 6): base-state foot with the torso shifted along the path
+            shift = c.dl * (1.0 - m / 4.0) if c.phase_correction else c.dl
+            s_t = track.project((tx, ty))
+            px, py, pyaw = track.pose_at(s_t + shift)
+            bx, by = base_l[li]
+            cs, sn = math.cos(pyaw), math.sin(pyaw)
+            dx, dy = px + cs * bx - sn * by, py + sn * bx + cs * by
+            cand = tree.query_ball_point((dx, dy), radius[li])
+            if not cand:
+                continue
+            cand = np.asarray(cand, dtype=np.int64)
+            # a leg reaches only so far up or down from the terrain under its desired foothold
+            zd = _height_at(maps.height, dx, dy)
+            if not math.isfinite(zd):
+                zd = float(z[feet_idx[li]])
+            cand = cand[np.abs(z[cand] - zd) <= c.max_height_diff_m]
+            if len(cand) == 0:
+                continue
+            cxy = xy[cand]
+            ok = move_is_valid(feet, leg, cxy, pair)
+            if not ok.any():
+                continue
+            cand, cxy = cand[ok], cxy[ok]
+            next_leg = order[(m + 1) % 4]
+            # the parabola's X, Y are along and across the desired torso heading (the report's world
+            # X, Y for a robot heading along +x): a sideways dodge can be cheaper than an overshoot
+            wx, wy = cxy[:, 0] - dx, cxy[:, 1] - dy
+            ex, ey = cs * wx + sn * wy, cs * wy - sn * wx
+            step_cost = c.w_x * ex * ex + c.w_y * ey * ey + c.w_c * cost_c[cand]
+            fx, fy = (x0, x1, x2, x3)[li], (y0, y1, y2, y3)[li]
+            if c.w_stability > 0:
+                if c.stability_point == "support_centroid":
+                    margin = centroid_margin_moved(feet, leg, next_leg, cxy)
+                else:
+                    new_feet = np.repeat(feet[None], len(cand), axis=0)
+                    new_feet[:, li] = cxy
+                    margin = stance_margin(new_feet, next_leg, "torso")
+                step_cost = step_cost + c.w_stability * np.maximum(0.0, c.stability_target_m - margin)
+            # the estimated torso after the move, from the sums above (one foot changed)
+            sg = yaw_sign[li]
+            ntx = 0.25 * (sx - fx + cxy[:, 0])
+            nty = 0.25 * (sy - fy + cxy[:, 1])
+            nyaw = np.arctan2(vy + sg * (cxy[:, 1] - fy), vx + sg * (cxy[:, 0] - fx))
+            g_new = g_of[nid] + step_cost
+            h_new = heuristic(ntx, nty, nyaw, (s_t, tx, ty, track.tangent_at(s_t)))
+            f_new = g_new + h_new
+            base_key = list(key)
+            base_key[4] = next_leg
+            for ci, gi, hi, fi in zip(cand.tolist(), g_new.tolist(), h_new.tolist(), f_new.tolist(), strict=True):
+                base_key[li] = ci
+                k2 = tuple(base_key)
+                if k2 in closed or gi >= best_g.get(k2, math.inf):
+                    continue
+                best_g[k2] = gi
+                keys.append(k2)
+                parent.append(nid)
+                g_of.append(gi)
+                heapq.heappush(heap, (fi, hi, len(keys) - 1))
+        raise fail(f"step search ran out of states after {expansions} expansions: the goal cannot be reached", expansions)
+
+    def _expected_step_cost(self, scatter, track: PathTrack) -> float:
+        """What a step typically pays: w_c times the median foothold cost within 1 m of the body path,
+        plus the parabola's mean over a foothold grid's rounding error (granularity^2 / 12 per axis)."""
+        near = scatter.tree.query_ball_point(track.xy, 1.0)
+        idx = np.unique(np.concatenate([np.asarray(n, dtype=np.int64) for n in near]))
+        median_c = float(np.median(scatter.cost[idx])) if len(idx) else 0.0
+        g2 = scatter.granularity**2 / 12.0
+        return self.cfg.w_c * median_c + (self.cfg.w_x + self.cfg.w_y) * g2
+
+    # ---- result -----------------------------------------------------------------------------
+    def _result(self, nid, keys, parent, g_of, xy, xyz, expansions, t0) -> FootstepPlan:
+        total_cost = g_of[nid]
+        chain = []
+        while nid >= 0:
+            chain.append(keys[nid])
+            nid = parent[nid]
+        chain.reverse()
+        indices = np.array([k[:4] for k in chain], dtype=np.int64)  # (s + 1, 4)
+        legs = np.array([k[4] for k in chain[:-1]], dtype=np.int64)  # the limb each step moved
+        stances = xyz[indices]  # (s + 1, 4, 3)
+        # the margin of each stance the robot swings a limb from (the final stance swings none)
+        stand = xy[indices[:-1]]
+        margin = stance_margin(stand, legs, self.cfg.stability_point) if len(legs) else np.array([np.nan])
+        return FootstepPlan(
+            initial=stances[0],
+            legs=legs,
+            stances=stances[1:],
+            indices=indices,
+            cost=float(total_cost),
+            expansions=expansions,
+            search_s=time.perf_counter() - t0,
+            min_stability_margin_m=float(np.min(margin)),
+        )
+
+
+def _height_at(height, x: float, y: float) -> float:
+    """Height of the cell nearest to (x, y) (NaN outside the map or where unknown)."""
+    ix = round((x - height.origin[0]) / height.resolution)
+    iy = round((y - height.origin[1]) / height.resolution)
+    ny, nx = height.shape
+    if 0 <= ix < nx and 0 <= iy < ny:
+        return float(height.data[iy, ix])
+    return math.nan

@@ -1,0 +1,70 @@
+"""The body path as a curve the step planner can project onto and move along.
+
+Algorithm 6 of the report places the desired foothold by taking the path point closest to
+the estimated torso and shifting the torso along the path by dL from there. ``PathTrack``
+does both in arc length: ``project`` gives the closest point's arc length (of a copy of
+the path resampled every ``spacing`` metres, through a KD-tree, so many points project in
+one call), ``pose_at`` the (x, y, yaw) at an arc length, clamped to the ends, so beyond the
+goal the desired footholds are the goal's base-state feet.
+"""
+
+from __future__ import annotations
+
+import bisect
+
+import numpy as np
+from scipy.spatial import cKDTree
+
+from quadnav.errors import InputError
+
+
+class PathTrack:
+    def __init__(self, poses: np.ndarray, spacing: float = 0.01) -> None:
+        p = np.asarray(poses, dtype=np.float64)
+        if p.ndim != 2 or p.shape[1] != 3 or len(p) == 0 or not np.all(np.isfinite(p)):
+            raise InputError(f"body path poses must be a non-empty finite (n, 3) array, got shape {p.shape}")
+        yaw = np.unwrap(p[:, 2])
+        step = np.linalg.norm(np.diff(p[:, :2], axis=0), axis=1)
+        # of repeated points (turns on the spot) keep the last, with the yaw the turn reaches
+        keep = np.concatenate([step > 1e-9, [True]])
+        self.xy = p[keep, :2]
+        self.yaw = yaw[keep]
+        self.s = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(self.xy, axis=0), axis=1))])
+        self.length = float(self.s[-1])
+        n = max(int(np.ceil(self.length / spacing)), 1) + 1
+        self._dense_s = np.linspace(0.0, self.length, n)
+        dense = np.column_stack(
+            [np.interp(self._dense_s, self.s, self.xy[:, 0]), np.interp(self._dense_s, self.s, self.xy[:, 1])]
+        )
+        self._tree = cKDTree(dense)
+        # plain lists for the scalar pose_at, which the step planner calls once per expansion
+        self._s_list = self.s.tolist()
+        self._pose_list = np.column_stack([self.xy, self.yaw]).tolist()
+
+    def project(self, xy: np.ndarray) -> np.ndarray | float:
+        """Arc length of the path point closest to ``xy`` (``(2,)`` -> float, ``(n, 2)`` -> ``(n,)``)."""
+        _, k = self._tree.query(xy)
+        s = self._dense_s[k]
+        return float(s) if np.ndim(s) == 0 else s
+
+    def tangent_at(self, s: float) -> tuple[float, float]:
+        """Unit direction of travel at arc length ``s`` (of the segment holding it)."""
+        sl, pl = self._s_list, self._pose_list
+        if len(sl) == 1:
+            return (1.0, 0.0)
+        k = min(max(bisect.bisect_right(sl, s) - 1, 0), len(sl) - 2)
+        a, b = pl[k], pl[k + 1]
+        d = sl[k + 1] - sl[k]
+        return ((b[0] - a[0]) / d, (b[1] - a[1]) / d)
+
+    def pose_at(self, s: float) -> tuple[float, float, float]:
+        """(x, y, yaw) at arc length ``s`` (clamped to [0, length])."""
+        sl, pl = self._s_list, self._pose_list
+        if s <= 0.0 or len(sl) == 1:
+            return tuple(pl[0])
+        if s >= self.length:
+            return tuple(pl[-1])
+        k = bisect.bisect_right(sl, s) - 1
+        t = (s - sl[k]) / (sl[k + 1] - sl[k])
+        a, b = pl[k], pl[k + 1]
+        return (a[0] + t * (b[0] - a[0]), a[1] + t * (b[1] - a[1]), a[2] + t * (b[2] - a[2]))

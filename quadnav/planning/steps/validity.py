@@ -1,0 +1,140 @@
+"""State-Is-Kinematically-Valid (report section 2.5), vectorised over many stances.
+
+A stance is valid when
+
+1. the left-right segments (front-left/front-right and back-left/back-right) do not cross,
+   and the front-back segments (front-left/back-left and front-right/back-right) do not
+   cross: the feet form a simple quadrilateral FL, FR, BR, BL;
+2. that quadrilateral keeps its handedness (FL, FR, BR, BL runs clockwise seen from above,
+   as in the base state). This is an addition to the report: a mirror-image stance (left
+   feet on the right) has no crossing segments and the same distances, yet no robot can
+   stand in it;
+3. every one of the six horizontal inter-foot distances lies in the robot's precomputed
+   range ``Reach.pair_distance[i, j] = (min, max)``.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+# limb indices (limb - 1): FL=0, FR=1, BR=2, BL=3
+_LEFT_RIGHT = ((0, 1), (3, 2))  # front segment, back segment
+_FRONT_BACK = ((0, 3), (1, 2))  # left segment, right segment
+PAIRS = ((0, 1), (0, 2), (0, 3), (1, 2), (1, 3), (2, 3))
+_I, _J = np.array(PAIRS).T
+
+
+def _cross(ox, oy, ax, ay, bx, by) -> np.ndarray:
+    """z of (a - o) x (b - o), element-wise."""
+    return (ax - ox) * (by - oy) - (ay - oy) * (bx - ox)
+
+
+def segments_cross(p1: np.ndarray, p2: np.ndarray, q1: np.ndarray, q2: np.ndarray) -> np.ndarray:
+    """True where segment p1-p2 meets segment q1-q2, over leading axes (points ``(..., 2)``).
+
+    Touching counts as crossing. So do collinear segments, even apart: for a stance that
+    means all four feet on one line, which is never valid.
+    """
+    p1x, p1y, p2x, p2y = p1[..., 0], p1[..., 1], p2[..., 0], p2[..., 1]
+    q1x, q1y, q2x, q2y = q1[..., 0], q1[..., 1], q2[..., 0], q2[..., 1]
+    d1 = _cross(q1x, q1y, q2x, q2y, p1x, p1y)
+    d2 = _cross(q1x, q1y, q2x, q2y, p2x, p2y)
+    d3 = _cross(p1x, p1y, p2x, p2y, q1x, q1y)
+    d4 = _cross(p1x, p1y, p2x, p2y, q2x, q2y)
+    return (d1 * d2 <= 0) & (d3 * d4 <= 0)
+
+
+def pair_distances(feet_xy: np.ndarray) -> np.ndarray:
+    """``(..., 6)`` horizontal distances between the feet in ``PAIRS`` order."""
+    f = np.asarray(feet_xy, dtype=np.float64)[..., :2]
+    i, j = _I, _J
+    d = f[..., i, :] - f[..., j, :]
+    return np.sqrt(d[..., 0] ** 2 + d[..., 1] ** 2)
+
+
+def signed_area(feet_xy: np.ndarray) -> np.ndarray:
+    """Shoelace area of FL, FR, BR, BL (negative = clockwise seen from above, the base state's order)."""
+    f = np.asarray(feet_xy, dtype=np.float64)[..., :2]
+    x, y = f[..., 0], f[..., 1]
+    # shoelace via the diagonals: 2A = (FL - BR) x (FR - BL)
+    return 0.5 * ((x[..., 0] - x[..., 2]) * (y[..., 1] - y[..., 3]) - (y[..., 0] - y[..., 2]) * (x[..., 1] - x[..., 3]))
+
+
+def invalid_reasons(feet_xy: np.ndarray, pair_distance: np.ndarray) -> dict[str, np.ndarray]:
+    """Each validity rule's failures, ``(...)`` booleans keyed ``crossed``, ``mirrored``, ``distance``."""
+    f = np.asarray(feet_xy, dtype=np.float64)[..., :2]
+    (a, b), (c, d) = _LEFT_RIGHT
+    crossed = segments_cross(f[..., a, :], f[..., b, :], f[..., c, :], f[..., d, :])
+    (a, b), (c, d) = _FRONT_BACK
+    crossed |= segments_cross(f[..., a, :], f[..., b, :], f[..., c, :], f[..., d, :])
+    mirrored = ~crossed & (signed_area(f) >= 0)
+    rng = np.asarray(pair_distance, dtype=np.float64)
+    lo, hi = rng[_I, _J, 0], rng[_I, _J, 1]
+    dist = pair_distances(f)
+    distance = np.any((dist < lo) | (dist > hi), axis=-1)
+    return {"crossed": crossed, "mirrored": mirrored, "distance": distance}
+
+
+def kinematically_valid(feet_xy: np.ndarray, pair_distance: np.ndarray) -> np.ndarray:
+    """State-Is-Kinematically-Valid for stances ``(..., 4, 2)`` (or ``(..., 4, 3)``): ``(...)`` booleans.
+
+    ``pair_distance`` is ``Reach.pair_distance``, ``(4, 4, 2)`` of (min, max) metres.
+    """
+    reasons = invalid_reasons(feet_xy, pair_distance)
+    return ~(reasons["crossed"] | reasons["mirrored"] | reasons["distance"])
+
+
+
+# partners of each limb index: across the left-right segment and along the front-back one
+_LR_PARTNER = (1, 0, 3, 2)
+_FB_PARTNER = (3, 2, 1, 0)
+
+
+def _side(ax: float, ay: float, bx: float, by: float) -> tuple[float, float, float]:
+    """Coefficients (kx, ky, k0) of the linear function c -> (B - A) x (c - A)."""
+    ex, ey = bx - ax, by - ay
+    return -ey, ex, ey * ax - ex * ay
+
+
+def move_is_valid(feet_xy: np.ndarray, leg: int, cand_xy: np.ndarray, pair_distance: np.ndarray) -> np.ndarray:
+    """``kinematically_valid`` of stance ``feet_xy`` ``(4, 2)`` with limb ``leg`` moved to each of ``cand_xy`` ``(n, 2)``.
+
+    Assumes the three feet that stay are valid among themselves (as in any searched
+    state) and then gives the same answer as building the ``n`` stances and calling
+    ``kinematically_valid``. Every test involving the moving foot c is linear in c (the
+    side of a fixed line, the signed area) or quadratic through |c|^2 (distances), so one
+    ``(n, 2) @ (2, 10)`` product does all the array work: the step planner's inner loop.
+    """
+    f = [(float(x), float(y)) for x, y in np.asarray(feet_xy, dtype=np.float64)[:, :2]]
+    c = np.asarray(cand_xy, dtype=np.float64)[:, :2]
+    i = leg - 1
+    cols: list[tuple[float, float, float]] = []
+    d1: list[float] = []
+    for partner in (_LR_PARTNER[i], _FB_PARTNER[i]):
+        a, b = (f[k] for k in range(4) if k not in (i, partner))
+        p = f[partner]
+        ab = _side(*a, *b)
+        d1.append(ab[0] * p[0] + ab[1] * p[1] + ab[2])  # side of P on line A-B
+        cols += [ab, _side(*p, *a), _side(*p, *b)]
+    # signed area 2A = D1 x D2 with D1 = FL - BR, D2 = FR - BL; c enters one of them with sign s
+    (x0, y0), (x1, y1), (x2, y2), (x3, y3) = f
+    if i in (0, 2):
+        s, (rx, ry) = (1.0, (-x2, -y2)) if i == 0 else (-1.0, (x0, y0))
+        dx, dy = x1 - x3, y1 - y3
+        cols.append((s * dy, -s * dx, rx * dy - ry * dx))
+    else:
+        s, (rx, ry) = (1.0, (-x3, -y3)) if i == 1 else (-1.0, (x1, y1))
+        dx, dy = x0 - x2, y0 - y2
+        cols.append((-s * dy, s * dx, dx * ry - dy * rx))
+    others = [k for k in range(4) if k != i]
+    for k in others:  # |c - f_k|^2 = |c|^2 - 2 c . f_k + |f_k|^2
+        cols.append((-2.0 * f[k][0], -2.0 * f[k][1], f[k][0] ** 2 + f[k][1] ** 2))
+    m = np.array(cols)  # (10, 3)
+    v = c @ m[:, :2].T + m[:, 2]
+    rng = np.asarray(pair_distance, dtype=np.float64)[i, others]
+    d2 = v[:, 7:] + np.einsum("ij,ij->i", c, c)[:, None]
+    ok = np.all((d2 >= rng[:, 0] ** 2) & (d2 <= rng[:, 1] ** 2), axis=1)
+    for t, first in ((0, d1[0]), (3, d1[1])):  # segments meet when both straddle each other
+        ok &= ~((first * v[:, t] <= 0) & (v[:, t + 1] * v[:, t + 2] <= 0))
+    ok &= v[:, 6] < 0
+    return ok

@@ -1,0 +1,56 @@
+"""Fixtures for the gait tests: the robosimian model and small worlds' terrain maps."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from omegaconf import DictConfig, OmegaConf
+
+from quadnav.config import build
+from quadnav.maps.cost import CostModel
+from quadnav.maps.gradient import gradient_map
+from quadnav.maps.height import HeightMapper
+from quadnav.maps.scatter import build_scatter
+from quadnav.maps.terrain import TerrainMaps
+from quadnav.paths import CONF_DIR
+from quadnav.world.world import WorldGenerator
+
+
+def option(group: str, name: str, **changes) -> DictConfig:
+    """One option file of a config group, with ``seed`` resolved and ``changes`` applied.
+
+    Read directly (not composed), so the gait's tests need only the groups it uses.
+    """
+    cfg = OmegaConf.load(CONF_DIR / group / f"{name}.yaml")
+    cfg = OmegaConf.merge(OmegaConf.create({"seed": 0}), {"opt": cfg}, {"opt": changes})
+    return cfg.opt
+
+
+def world_and_maps(world: str, resolution: float = 0.05, **changes):
+    """Build a world and its four maps from the option files (no planners involved)."""
+    built = build(option("world", world, **changes), WorldGenerator, "world").build()
+    mapper = build(option("heightmap", "trimesh", resolution=resolution), HeightMapper, "heightmap")
+    height = mapper.build(built, np.random.default_rng(0))
+    gradient = gradient_map(height)
+    cost = build(option("costmap", "report"), CostModel, "costmap").build(height, gradient)
+    scatter = build_scatter(height, cost, granularity=0.1, max_cost=0.9)
+    return built, TerrainMaps(height, gradient, cost, scatter)
+
+
+@pytest.fixture(scope="session")
+def robot():
+    from quadnav.robot.model import RobotModel
+
+    model = RobotModel("robosimian")
+    yield model
+    model.close()
+
+
+@pytest.fixture(scope="session")
+def flat():
+    return world_and_maps("flat")
+
+
+@pytest.fixture(scope="session")
+def obstacle():
+    return world_and_maps("obstacle")

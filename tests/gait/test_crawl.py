@@ -1,0 +1,109 @@
+"""The crawl gait on whole (small) worlds with the robosimian model and a real collision backend."""
+
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+import pytest
+
+from quadnav.errors import ConfigError
+from quadnav.gait.crawl import CrawlGait
+from quadnav.gait.hand_plan import straight_crawl
+from quadnav.gait.support_region import polygon_of, stability_margins
+
+
+def collision_checker(robot, world):
+    from quadnav.collision.pybullet_backend import PybulletChecker
+
+    return PybulletChecker(robot=robot, world=world)
+
+
+def test_torso_target_inside_support_triangle_for_every_step_of_the_flat_world(robot, flat):
+    world, maps = flat
+    plan = straight_crawl(maps.height, robot.spec.base_state, world.start, 7.0)
+    gait = CrawlGait()
+    points = gait.waypoints(plan, maps, robot.spec, robot.reach)
+    assert len(points) == plan.n_steps + 2  # start, one per step, settle
+    for point in points[1:-1]:
+        stay = [i for i in range(4) if i != point.leg - 1]
+        triangle = polygon_of(plan.before(point.step)[stay, :2])
+        assert not point.target.empty
+        margin = stability_margins(point.centre[None, :2], triangle)[0]
+        assert margin >= gait.support_margin - 1e-9, point.step
+        assert point.centre[2] == pytest.approx(robot.spec.nominal_height)
+    # the settle puts the torso back over the final stance, 7 m down the road
+    assert points[-1].centre[0] == pytest.approx(world.start[0] + 7.0, abs=1e-6)
+
+
+@pytest.mark.parametrize("rotation", ["optimise", "fixed"])
+def test_flat_crawl_is_feasible_collision_free_and_stable(robot, flat, rotation):
+    world, maps = flat
+    plan = straight_crawl(maps.height, robot.spec.base_state, world.start, 0.35)  # two cycles
+    collision = collision_checker(robot, world)
+    try:
+        motion = CrawlGait(torso_rotation=rotation).run(plan, maps, robot, collision)
+    finally:
+        collision.close()
+    n = motion.n_ticks
+    assert motion.torso.shape == (n, 7) and motion.joints.shape == (n, len(robot.joint_names))
+    assert motion.feet.shape == (n, 4, 3) and motion.stance.shape == (n, 4)
+    assert motion.ik_ok.all()
+    assert not motion.self_collision.any()
+    assert not motion.env_collision.any()
+    assert motion.stability_margin.min() > 0
+    assert motion.flags == ()
+    assert set(motion.step_index) == set(range(plan.n_steps))
+    # commanded feet are reached: FK of the solved joints puts the soles on the targets
+    for i in range(0, n, 97):
+        np.testing.assert_allclose(
+            robot.foot_positions(motion.torso[i], motion.joints[i]), motion.feet[i], atol=1e-3
+        )
+    # each foot is in the air for one swing per step, and lands where the plan says
+    assert (~motion.stance).sum(axis=0).min() > 0
+    np.testing.assert_allclose(motion.feet[-1], plan.stances[-1], atol=1e-9)
+    # the swing foot peaks at the step height above flat ground
+    assert motion.feet[:, :, 2].max() == pytest.approx(0.12, abs=2e-3)
+    # the rotation rate bound holds per tick
+    from scipy.spatial.transform import Rotation
+
+    r = Rotation.from_quat(motion.torso[:, 3:])
+    rate = (r[1:] * r[:-1].inv()).magnitude() / motion.dt
+    assert rate.max() <= 0.5 + 1e-6
+
+
+def test_infeasible_step_counts_ik_failures_and_does_not_raise(robot, flat):
+    world, maps = flat
+    plan = straight_crawl(maps.height, robot.spec.base_state, world.start, 0.175)
+    stances = plan.stances.copy()
+    k = 1  # the second step (leg 2) lands 2 m out to the side, far out of reach
+    leg = plan.legs[k]
+    stances[k:, leg - 1, 1] -= 2.0
+    plan = dataclasses.replace(plan, stances=stances)
+    collision = collision_checker(robot, world)
+    try:
+        motion = CrawlGait(cspace_planner="none").run(plan, maps, robot, collision)
+    finally:
+        collision.close()
+    failures = ~motion.ik_ok
+    assert failures.sum() > 0
+    assert failures[motion.step_index < k].sum() == 0  # the steps before it were fine
+    # a failed tick keeps the previous configuration
+    i = int(np.argmax(failures))
+    np.testing.assert_array_equal(motion.joints[i], motion.joints[i - 1])
+    assert any("empty support region" in f for f in motion.flags)
+
+
+@pytest.mark.parametrize(
+    ("key", "value"),
+    [
+        ("rate_hz", 0),
+        ("step_height", -0.1),
+        ("torso_rotation", "spin"),
+        ("cspace_planner", "rrt"),
+        ("com", "x"),
+    ],
+)
+def test_bad_parameters_name_the_key(key, value):
+    with pytest.raises(ConfigError, match=f"gait.{key}={value}"):
+        CrawlGait(**{key: value})

@@ -1,0 +1,131 @@
+"""quadnav-report: result.json files -> table.csv + table.md, grouping, failures, corrupt files."""
+
+from __future__ import annotations
+
+import pandas as pd
+import pytest
+
+from quadnav.io.results import empty_row, write_result
+from quadnav.io.tables import REPORT_COLUMNS, main, to_markdown
+
+
+def row(world, seed, status="ok", planner="astar", **metrics):
+    r = empty_row()
+    r.update(world=world, robot="robosimian", seed=seed, planner_body=planner, status=status)
+    r.update(
+        choices={"world": world, "planner/body": planner, "experiment": "paper"},
+        overrides=[f"world={world}", f"seed={seed}"],
+        git_commit="abc123",
+    )
+    r.update(metrics)
+    return r
+
+
+def good(world="flat", seed=0, planner="astar", hl=1.5, steps=3.0, ik=0, sc=0.0):
+    return row(
+        world,
+        seed,
+        planner=planner,
+        hl_search_s=hl,
+        step_search_s=steps,
+        ik_failures=ik,
+        self_collision_s=sc,
+        goal_reached=True,
+    )
+
+
+@pytest.fixture
+def sweep(tmp_path):
+    d = tmp_path / "sweep"
+    write_result(d / "0", good("obstacle", hl=1.75))
+    write_result(
+        d / "1",
+        row(
+            "fractal",
+            0,
+            status="no_body_path",
+            failed_stage="body",
+            message="search spent its 20000 expansions",
+            hl_search_s=4.0,
+        ),
+    )
+    (d / "2").mkdir(parents=True)
+    (d / "2" / "result.json").write_text('{"world": "flat", "status": ')  # a run killed mid-write
+    return d
+
+
+def test_good_failed_and_corrupt(sweep, capsys):
+    assert main([str(sweep)]) == 0
+    out, err = capsys.readouterr()
+    lines = [line for line in out.splitlines() if line.startswith("|")]
+    assert len(lines) == 2 + 2  # header, rule, two rows
+    assert lines[0].startswith("| " + " | ".join(REPORT_COLUMNS.values()) + " |")
+    assert "| obstacle | 1.750 |" in lines[2]
+    assert "no_body_path" in lines[3] and "search spent its 20000 expansions" in lines[3]
+    warnings = [w for w in err.splitlines() if "warning" in w]
+    assert len(warnings) == 1 and str(sweep / "2" / "result.json") in warnings[0]
+
+    csv = pd.read_csv(sweep / "table.csv")
+    assert list(csv.columns[:5]) == list(REPORT_COLUMNS.values())
+    assert list(csv["World"]) == ["obstacle", "fractal"]
+    assert "git_commit" in csv.columns  # provenance kept in the CSV ...
+    md = (sweep / "table.md").read_text()
+    assert "git_commit" not in md  # ... but not in the Markdown
+    assert md.splitlines()[0].startswith("<!-- quadnav-report")
+
+
+def test_group_by_world_aggregates(tmp_path, capsys):
+    d = tmp_path / "runs"
+    for seed, hl in enumerate((1.0, 2.0, 3.0)):
+        write_result(d / f"flat{seed}", good("flat", seed, hl=hl))
+    write_result(d / "obs0", good("obstacle", 0, hl=5.0, ik=2))
+    write_result(d / "obs1", row("obstacle", 1, status="no_step_plan", message="no stance"))
+    out_dir = tmp_path / "report"
+    assert main([str(d), "--by", "world", "--out", str(out_dir)]) == 0
+    table = pd.read_csv(out_dir / "table.csv")
+    flat = table[table["World"] == "flat"].iloc[0]
+    assert flat["runs"] == 3 and flat["success_rate"] == 1.0
+    assert flat["HL Traj A* search time (s) mean"] == pytest.approx(2.0)
+    assert flat["HL Traj A* search time (s) std"] == pytest.approx(1.0)
+    obstacle = table[table["World"] == "obstacle"].iloc[0]
+    assert obstacle["runs"] == 2 and obstacle["success_rate"] == 0.5
+    assert obstacle["failures"] == "no_step_plan x1"
+    assert obstacle["IK failures mean"] == pytest.approx(2.0)
+    assert list(table["World"]) == ["flat", "obstacle"]  # the report's world order
+    assert "| flat | 3 | 1.000 |" in capsys.readouterr().out
+
+
+def test_group_by_config_group_from_choices(tmp_path):
+    d = tmp_path / "runs"
+    write_result(d / "a", good("flat", 0, planner="astar", hl=1.0))
+    write_result(d / "b", good("flat", 0, planner="ompl", hl=0.5))
+    assert main([str(d), "--by", "world", "planner/body"]) == 0
+    table = pd.read_csv(d / "table.csv")
+    assert sorted(table["planner/body"]) == ["astar", "ompl"]
+
+
+def test_unknown_key_and_empty_dir(tmp_path, capsys):
+    d = tmp_path / "runs"
+    write_result(d / "a", good())
+    assert main([str(d), "--by", "colour"]) == 2
+    assert "--by colour" in capsys.readouterr().err
+    (tmp_path / "empty").mkdir()
+    assert main([str(tmp_path / "empty")]) == 1
+
+
+def test_with_report_rows_and_plots(tmp_path):
+    d = tmp_path / "runs"
+    write_result(d / "a", good("flat", 0, hl=1.2))
+    write_result(d / "b", good("fractal", 0, planner="ompl", hl=0.7))
+    assert main([str(d), "--with-report", "--plots"]) == 0
+    table = pd.read_csv(d / "table.csv")
+    report = table[table["source"] == "report"]
+    assert list(report["World"]) == ["flat", "fractal"] or len(report) == 3
+    assert report[report["World"] == "fractal"]["IK failures"].iloc[0] == 113
+    for name in ("search_time.png", "success_rate.png"):
+        assert (d / name).stat().st_size > 1000
+
+
+def test_markdown_cells():
+    df = pd.DataFrame({"a": [1.23456, float("nan")], "b": [True, None], "c": ["x|y", "z"]})
+    assert to_markdown(df).splitlines()[2:] == ["| 1.235 | yes | x\\|y |", "|  |  | z |"]

@@ -1,0 +1,169 @@
+"""The MCAP trace: read back with the mcap reader, every schema present, partial runs readable."""
+
+from __future__ import annotations
+
+import base64
+import json
+
+import numpy as np
+import pytest
+from mcap.reader import make_reader
+from omegaconf import OmegaConf
+
+from quadnav.io import trace_topics as T
+from quadnav.io.trace import TraceIncomplete, write_trace
+from tests.io.synthetic import SLOPE, StandInRobot, make_state
+
+CFG = OmegaConf.create(
+    {"seed": 3, "world": {"name": "ramp", "slope_deg": 5.7}, "hydra": {"x": "${now:%H}"}}
+)
+
+
+def read_trace(path):
+    """(summary, {topic: [(log_time, message dict)]}, attachments, metadata)."""
+    with open(path, "rb") as f:
+        reader = make_reader(f)
+        summary = reader.get_summary()
+        messages: dict[str, list] = {}
+        for _schema, channel, message in reader.iter_messages(log_time_order=False):
+            messages.setdefault(channel.topic, []).append(
+                (message.log_time, json.loads(message.data))
+            )
+        f.seek(0)
+        attachments = {a.name: a for a in make_reader(f).iter_attachments()}
+        f.seek(0)
+        metadata = {m.name: m.metadata for m in make_reader(f).iter_metadata()}
+    return summary, messages, attachments, metadata
+
+
+def check_schemas(summary) -> None:
+    """Every channel names a registered jsonschema schema, with the topic's schema name."""
+    expected = dict(T.ALL_TOPICS)
+    for channel in summary.channels.values():
+        schema = summary.schemas[channel.schema_id]
+        assert channel.message_encoding == "json"
+        assert schema.encoding == "jsonschema"
+        assert schema.name == expected[channel.topic]
+        assert json.loads(schema.data)["title"] == schema.name
+
+
+def test_full_trace_reads_back(tmp_path, full_state):
+    path = write_trace(tmp_path / "trace.mcap", CFG, full_state)
+    summary, msgs, attachments, metadata = read_trace(path)
+    check_schemas(summary)
+    assert set(msgs) == {t for t, _ in T.ALL_TOPICS}
+    motion = full_state.motion
+
+    # one /joint_states, /tf, /metrics per tick, stamped with motion time from 0
+    for topic in ("/joint_states", "/tf", "/metrics"):
+        assert len(msgs[topic]) == motion.n_ticks
+    tf_times = [t for t, _ in msgs["/tf"]]
+    assert tf_times == sorted(tf_times)
+    assert tf_times == [round(t * 1e9) for t in motion.times]
+    assert msgs["/tf"][3][1]["transforms"][0]["timestamp"] == {"sec": 0, "nsec": 150_000_000}
+
+    # world -> base_link -> every other link; the feet sit at the base state below the torso
+    tf = msgs["/tf"][4][1]["transforms"]
+    assert [(x["parent_frame_id"], x["child_frame_id"]) for x in tf] == [("world", "base_link")] + [
+        ("base_link", f"foot{n}") for n in range(1, 5)
+    ]
+    assert tf[0]["translation"]["x"] == pytest.approx(motion.torso[4, 0])
+    assert tf[0]["rotation"]["z"] == pytest.approx(motion.torso[4, 5])
+    foot1 = tf[1]["translation"]
+    assert (foot1["x"], foot1["y"], foot1["z"]) == pytest.approx((0.3, 0.2, -0.4))
+
+    js = msgs["/joint_states"][2][1]
+    assert [j["name"] for j in js["joints"]] == list(StandInRobot().joint_names)
+    assert js["joints"][0]["position"] == pytest.approx(motion.joints[2, 0])
+
+    metrics = [m for _, m in msgs["/metrics"]]
+    assert [m["ik_ok"] for m in metrics].count(False) == 1 and metrics[5]["ik_ok"] is False
+    assert sum(m["self_collision"] for m in metrics) == 2
+    assert metrics[2]["stability_margin"] == pytest.approx(0.07)
+
+    # the height map as a FLOAT32 `elevation` grid, corner at origin - half a cell
+    grid = msgs["/map/height"][0][1]
+    hm = full_state.maps.height
+    assert grid["fields"] == [{"name": "elevation", "offset": 0, "type": 7}]
+    assert grid["column_count"] == hm.shape[1]
+    assert grid["pose"]["position"]["x"] == pytest.approx(hm.origin[0] - hm.resolution / 2)
+    elevation = np.frombuffer(base64.b64decode(grid["data"]), "<f4").reshape(hm.shape)
+    assert elevation[3, 20] == pytest.approx(SLOPE * hm.xs[20], abs=1e-6)
+    cost = np.frombuffer(base64.b64decode(msgs["/map/cost"][0][1]["data"]), "<f4").reshape(hm.shape)
+    assert np.isnan(cost[0, 0]) and cost[35, 55] == 1.0
+
+    # one entity per footstep (plus the four initial footholds); one per world mesh
+    footsteps = msgs["/scene/footsteps"][0][1]["entities"]
+    assert sum(e["id"].startswith("step/") for e in footsteps) == full_state.footsteps.n_steps
+    assert len(msgs["/scene/terrain"][0][1]["entities"]) == 2
+    assert msgs["/scene/terrain"][0][1]["entities"][0]["models"][0]["media_type"] == "model/stl"
+    path_pts = msgs["/scene/body_path"][0][1]["entities"][0]["lines"][0]["points"]
+    assert len(path_pts) == len(full_state.body_path.poses)
+    robot = msgs["/scene/robot"][0][1]["entities"]
+    assert all(e["frame_locked"] for e in robot) and robot[0]["frame_id"] == "base_link"
+
+    # the composed config is attached (without Hydra's node); stamps are not wall time
+    config = OmegaConf.create(attachments[T.CONFIG_ATTACHMENT].data.decode())
+    assert config.seed == 3 and "hydra" not in config
+    assert metadata["quadnav"]["world"] == "ramp"
+    assert summary.statistics.message_end_time == round(motion.times[-1] * 1e9)
+
+
+def test_trace_is_reproducible(tmp_path, full_state):
+    a = write_trace(tmp_path / "a.mcap", CFG, full_state).read_bytes()
+    b = write_trace(tmp_path / "b.mcap", CFG, full_state).read_bytes()
+    assert a == b
+
+
+@pytest.mark.parametrize(
+    "parts",
+    [
+        (),
+        ("world",),
+        ("world", "robot", "maps"),
+        ("world", "robot", "maps", "body"),
+        ("world", "maps", "body", "steps"),
+    ],
+)
+def test_partial_run_leaves_readable_trace(tmp_path, parts):
+    state = make_state(*parts) if parts else make_state("none")
+    path = write_trace(tmp_path / "trace.mcap", CFG, state)
+    summary, msgs, attachments, _ = read_trace(path)
+    check_schemas(summary)
+    assert T.CONFIG_ATTACHMENT in attachments
+    assert ("/map/height" in msgs) == ("maps" in parts)
+    assert ("/scene/body_path" in msgs) == ("body" in parts)
+    assert "/joint_states" not in msgs and "/tf" not in msgs
+
+
+def test_motion_without_robot_still_moves_the_torso(tmp_path):
+    state = make_state("maps", "motion")
+    _, msgs, _, _ = read_trace(write_trace(tmp_path / "trace.mcap", None, state))
+    assert len(msgs["/joint_states"]) == state.motion.n_ticks
+    assert all(len(m["transforms"]) == 1 for _, m in msgs["/tf"])
+
+
+class FailingRobot(StandInRobot):
+    """Forward kinematics breaks at tick 4 (as a crashed physics client would)."""
+
+    def __init__(self) -> None:
+        super().__init__()
+        self.calls = 0
+
+    def link_poses(self, torso, q):
+        self.calls += 1
+        if self.calls > 4:
+            raise RuntimeError("physics client went away")
+        return super().link_poses(torso, q)
+
+
+def test_exception_mid_write_leaves_finished_trace(tmp_path, full_state):
+    full_state.robot = FailingRobot()
+    with pytest.raises(TraceIncomplete, match="motion: RuntimeError: physics client went away"):
+        write_trace(tmp_path / "trace.mcap", CFG, full_state)
+    summary, msgs, _, metadata = read_trace(tmp_path / "trace.mcap")
+    check_schemas(summary)
+    assert len(msgs["/tf"]) == 4  # what was written before the failure is kept
+    assert "/map/height" in msgs and "/scene/footsteps" in msgs
+    assert "physics client" in metadata["quadnav.errors"]["0"]
+    assert not (tmp_path / "trace.mcap.tmp").exists()

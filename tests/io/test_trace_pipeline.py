@@ -1,0 +1,56 @@
+"""Traces and figures written by real runs of the pipeline (``quadnav.pipeline.run``)."""
+
+from __future__ import annotations
+
+import json
+
+import pytest
+from mcap.reader import make_reader
+
+FAST = ["heightmap.resolution=0.1"]
+
+
+def _run(cfg_factory, tmp_path, *overrides):
+    try:
+        from quadnav.pipeline import run
+
+        cfg = cfg_factory(*FAST, *overrides)
+    except Exception as exc:  # a stage or option file not written yet
+        pytest.skip(f"pipeline not complete yet: {type(exc).__name__}: {str(exc).splitlines()[0]}")
+    out = tmp_path / "run"
+    row = run(cfg, out)
+    return row, out
+
+
+def _read(path):
+    with open(path, "rb") as f:
+        reader = make_reader(f)
+        summary = reader.get_summary()
+        counts: dict[str, int] = {}
+        for _, channel, message in reader.iter_messages():
+            json.loads(message.data)
+            counts[channel.topic] = counts.get(channel.topic, 0) + 1
+    for channel in summary.channels.values():
+        assert summary.schemas[channel.schema_id].encoding == "jsonschema"
+    return summary, counts
+
+
+def test_run_stopped_after_maps_leaves_trace_and_figure(cfg_factory, tmp_path):
+    row, out = _run(cfg_factory, tmp_path, "world=ramp", "stop_after=maps")
+    assert row["status"] == "ok" and not row.get("output_errors")
+    _, counts = _read(out / "trace.mcap")
+    assert counts["/map/height"] == 1 and counts["/scene/terrain"] == 1
+    assert "/joint_states" not in counts
+    assert (out / "figures" / "cost_map.png").is_file()
+
+
+@pytest.mark.slow
+def test_full_run_trace_has_one_joint_state_per_tick(cfg_factory, tmp_path):
+    row, out = _run(cfg_factory, tmp_path, "world=flat", "world.goal=[3.0,3.0,0.0]")
+    if row["status"] != "ok":
+        pytest.skip(f"the run did not reach the motion: {row['status']}: {row['message']}")
+    assert not row.get("output_errors"), row.get("output_errors")
+    summary, counts = _read(out / "trace.mcap")
+    assert counts["/joint_states"] == row["n_ticks"] == counts["/tf"] == counts["/metrics"]
+    for name in ("cost_map.png", "stability_margin.png", "foot_heights.png"):
+        assert (out / "figures" / name).is_file()

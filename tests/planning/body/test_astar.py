@@ -1,0 +1,124 @@
+"""The report's A* body planner: straight on flat ground, around obstacles, optimal, bounded."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+from body_worlds import BASE, GOAL, REGION, START, feet_heights, field, make_maps, real_world_maps
+from omegaconf import OmegaConf
+
+from quadnav.config import build
+from quadnav.errors import ConfigError, StageFailure
+from quadnav.paths import CONF_DIR
+from quadnav.planning.body.astar import AStarBodyPlanner
+from quadnav.planning.body.base import BodyPlanner
+
+
+def assert_straight(path, start, goal, step=0.1):
+    p = path.poses
+    a, b = np.asarray(start[:2]), np.asarray(goal[:2])
+    d = (b - a) / np.linalg.norm(b - a)
+    off = np.abs((p[:, 0] - a[0]) * d[1] - (p[:, 1] - a[1]) * d[0])
+    assert off.max() <= step + 1e-9
+    assert path.length_m == pytest.approx(np.linalg.norm(b - a), rel=0.02)
+    np.testing.assert_allclose(p[0], start, atol=1e-9)
+    np.testing.assert_allclose(p[-1], goal, atol=1e-9)
+
+
+def test_default_option_file_builds():
+    root = OmegaConf.create(
+        {"seed": 0, "body": OmegaConf.load(CONF_DIR / "planner/body/astar.yaml")}
+    )
+    planner = build(root.body, BodyPlanner, "planner/body")
+    assert isinstance(planner, AStarBodyPlanner)
+    assert planner.cfg.dyaw_deg == 22.5 and planner.cfg.w_g == 1.0 and planner.cfg.w_h == 1.0
+    root.body.dxx = 0.1  # a typo is an error naming the group
+    with pytest.raises(ConfigError, match="planner/body"):
+        build(root.body, BodyPlanner, "planner/body")
+
+
+@pytest.mark.parametrize("heuristic", ["report", "terrain"])
+def test_flat_world_path_is_straight(flat_maps, heuristic):
+    path = AStarBodyPlanner(heuristic=heuristic).plan(flat_maps, REGION, BASE, START, GOAL)
+    assert_straight(path, START, GOAL)
+    assert path.cost == pytest.approx(7.0)  # zero foot cost: the cost is the length
+    assert path.expansions <= 100  # the heuristic is exact on flat ground
+
+
+def test_flat_world_goal_off_the_lattice_and_turned(flat_maps):
+    goal = (8.53, 3.04, 0.1)
+    path = AStarBodyPlanner().plan(flat_maps, REGION, BASE, START, goal)
+    assert_straight(path, START, goal)
+    np.testing.assert_allclose(path.poses[-1], goal)
+
+
+@pytest.mark.parametrize("heuristic", ["report", "terrain"])
+def test_obstacle_world_goes_around(obstacle_maps, heuristic):
+    path = AStarBodyPlanner(heuristic=heuristic).plan(obstacle_maps, REGION, BASE, START, GOAL)
+    assert np.all(feet_heights(obstacle_maps, path.poses) < 0.2)  # no foot on the box
+    x, y = path.poses[:, 0], path.poses[:, 1]
+    assert not np.any((np.abs(x - 4.0) < 0.75) & (np.abs(y - 2.6) < 0.75))  # torso not over it
+    assert path.length_m > 7.2  # a detour
+    assert np.isfinite(path.cost)
+
+
+def test_walled_goal_is_no_body_path(walled_maps):
+    region = (0.0, 0.0, 4.5, 4.0)
+    start, goal = (1.0, 2.0, 0.0), (3.0, 2.0, 0.0)
+    for heuristic in ("report", "terrain"):
+        with pytest.raises(StageFailure) as info:
+            AStarBodyPlanner(heuristic=heuristic).plan(walled_maps, region, BASE, start, goal)
+        assert info.value.status == "no_body_path"
+        assert "cut off" in info.value.message
+        assert info.value.metrics["hl_search_s"] >= 0
+    # the budgets end a search that could go on
+    with pytest.raises(StageFailure, match="max_expansions=50") as info:
+        AStarBodyPlanner(heuristic="report", max_expansions=50).plan(
+            walled_maps, region, BASE, start, goal
+        )
+    assert info.value.metrics["hl_expansions"] == 50
+
+
+def test_admissible_heuristic_gives_the_dijkstra_cost():
+    """On a small map of smooth random cost, A* (report and terrain heuristics, w_h = 1)
+    returns exactly the cost of a uniform-cost (Dijkstra, w_h = 0) search."""
+    region = (0.0, 0.0, 4.5, 4.0)
+    x, y = field(region)
+    rng = np.random.default_rng(3)
+    c = 0.3 * (1 + np.sin(3 * x + rng.random()) * np.cos(2 * y)) + 0.05 * rng.random(x.shape)
+    h = np.where((np.abs(x - 2.0) < 0.2) & (y < 1.6), 0.8, 0.0)  # a wall to go around
+    maps = make_maps(h, c, region, 0.05)
+    start, goal = (1.0, 1.5, 0.0), (3.3, 1.6, math.radians(45.0))  # goal on the lattice
+    kw = dict(dx=0.1, dy=0.1, dyaw_deg=45.0, goal_threshold=1e-6)
+    dijkstra = AStarBodyPlanner(w_h=0.0, heuristic="report", **kw).plan(
+        maps, region, BASE, start, goal
+    )
+    for heuristic in ("report", "terrain"):
+        astar = AStarBodyPlanner(heuristic=heuristic, **kw).plan(maps, region, BASE, start, goal)
+        assert astar.cost == pytest.approx(dijkstra.cost, rel=1e-9)
+        assert astar.expansions < dijkstra.expansions
+
+
+def test_invalid_start_and_goal(obstacle_maps):
+    planner = AStarBodyPlanner()
+    with pytest.raises(StageFailure, match="start pose") as info:
+        planner.plan(obstacle_maps, REGION, BASE, (4.0, 2.0, 0.0), GOAL)
+    assert info.value.status == "invalid_start"
+    with pytest.raises(StageFailure, match="outside the map") as info:
+        planner.plan(obstacle_maps, REGION, BASE, START, (9.9, 3.0, 0.0))
+    assert info.value.status == "invalid_goal"
+
+
+@pytest.mark.parametrize("name", ["flat", "obstacle"])
+def test_built_in_worlds(name):
+    world, maps = real_world_maps(name)
+    path = AStarBodyPlanner().plan(maps, world.region, BASE, world.start, world.goal)
+    ground = np.nanmin(maps.height.data)
+    assert np.all(feet_heights(maps, path.poses) < ground + 0.2)
+    if name == "flat":
+        assert_straight(path, world.start, world.goal)
+    else:
+        straight = math.dist(world.start[:2], world.goal[:2])
+        assert path.length_m > straight * 1.02  # it goes around box_a

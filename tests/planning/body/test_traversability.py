@@ -1,0 +1,91 @@
+"""Known answers for the shared state cost / validity test (report Algorithm 2 + additions)."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+from body_worlds import BASE, box_world, field, make_maps
+
+from quadnav.errors import ConfigError
+from quadnav.planning.body.astar import AStarBodyPlanner
+from quadnav.planning.body.traversability import Traversability, path_cost
+
+
+def test_foot_cost_is_the_sum_under_the_four_rotated_feet():
+    x, y = field()
+    maps = make_maps(np.zeros_like(x), 0.01 * x + 0.02 * y, (0.0, 0.0, 10.0, 6.0), 0.05)
+    trav = Traversability(maps, BASE, cost_threshold=1.0)
+    # a linear cost field: the four feet's sum is 4 * the value at the torso, whatever the yaw
+    for yaw in (0.0, 0.3, math.pi / 2, -2.0):
+        assert trav.cost_one(5.0, 3.0, yaw) == pytest.approx(4 * (0.05 + 0.06))
+    fx, fy = trav.feet(5.0, 3.0, math.pi / 2)
+    np.testing.assert_allclose(
+        np.column_stack([fx, fy]), [[4.39, 3.67], [5.61, 3.67], [5.61, 2.33], [4.39, 2.33]]
+    )
+
+
+def test_untraversable_states():
+    maps = box_world([(5.0, 3.0, 0.3, 0.3)])
+    trav = Traversability(maps, BASE, cost_threshold=0.9, max_height_spread_m=0.3)
+    assert trav.cost_one(2.0, 3.0, 0.0) == 0.0
+    assert math.isinf(trav.cost_one(5.0 - 0.67, 3.0 - 0.61, 0.0))  # one foot on the box top
+    assert math.isinf(trav.cost_one(0.3, 3.0, 0.0))  # feet outside the map
+    assert trav.cost_one(5.0, 3.0, 0.0) == 0.0  # the box fits between the feet ...
+    clear = Traversability(maps, BASE, max_height_spread_m=0.3, body_clearance_m=0.3)
+    assert math.isinf(clear.cost_one(5.0, 3.0, 0.0))  # ... but not under the torso
+    nan_cost = maps.cost.data.copy()
+    nan_cost[:, :40] = np.nan
+    nan_maps = make_maps(maps.height.data, nan_cost, (0.0, 0.0, 10.0, 6.0), 0.05)
+    assert math.isinf(Traversability(nan_maps, BASE).cost_one(2.0, 3.0, 0.0))
+    high = make_maps(maps.height.data, np.full_like(nan_cost, 0.95), (0.0, 0.0, 10.0, 6.0), 0.05)
+    assert math.isinf(Traversability(high, BASE, cost_threshold=0.9).cost_one(2.0, 3.0, 0.0))
+
+
+def test_three_forms_agree():
+    rng = np.random.default_rng(1)
+    x, y = field()
+    h = np.where(rng.random(x.shape) < 0.02, 0.8, 0.0)
+    c = rng.random(x.shape)
+    c[rng.random(x.shape) < 0.01] = np.nan
+    maps = make_maps(h, c, (0.0, 0.0, 10.0, 6.0), 0.05)
+    trav = Traversability(
+        maps, BASE, cost_threshold=0.95, max_height_spread_m=0.3, body_clearance_m=0.3
+    )
+    xs, ys = np.linspace(-0.5, 10.5, 23), np.linspace(-0.2, 6.2, 17)
+    yaws = np.linspace(-3.0, 3.0, 5)
+    grid = trav.cost_grid(xs, ys, yaws)
+    k, j, i = np.meshgrid(yaws, ys, xs, indexing="ij")
+    vec = trav.cost(i, j, k)
+    one = np.array(
+        [trav.cost_one(a, b, t) for a, b, t in zip(i.ravel(), j.ravel(), k.ravel(), strict=True)]
+    )
+    np.testing.assert_allclose(grid, vec)
+    np.testing.assert_allclose(one.reshape(vec.shape), vec)
+    assert 0 < np.isinf(vec).mean() < 1
+
+
+def test_path_cost_counts_entered_states_and_move_lengths():
+    x, _ = field()
+    maps = make_maps(np.zeros_like(x), np.full_like(x, 0.1), (0.0, 0.0, 10.0, 6.0), 0.05)
+    trav = Traversability(maps, BASE)
+    poses = np.array([[2.0, 3.0, 0.0], [2.1, 3.0, 0.0], [2.1, 3.1, 0.5]])
+    expected = 2 * (4 * 0.1) + 0.1 + math.sqrt(0.01 + 0.25)
+    assert path_cost(trav, poses) == pytest.approx(expected)
+
+
+@pytest.mark.parametrize(
+    ("key", "value"),
+    [
+        ("dx", -1),
+        ("dy", 0),
+        ("dyaw_deg", 25.0),
+        ("w_h", -1),
+        ("goal_threshold", 0),
+        ("heuristic", "nope"),
+    ],
+)
+def test_bad_parameters_name_the_key(key, value):
+    with pytest.raises(ConfigError, match=f"planner.body.{key}="):
+        AStarBodyPlanner(**{key: value})

@@ -1,0 +1,184 @@
+"""AStarStepPlanner on hand-made terrain: known answers for the report's step-sequence A*."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from conftest import BASE, flat_maps, straight_path
+
+from quadnav.errors import ConfigError, StageFailure
+from quadnav.maps.scatter import build_scatter
+from quadnav.maps.terrain import TerrainMaps
+from quadnav.planning.steps.astar import AStarStepPlanner, stance_margin
+from quadnav.planning.steps.torso_estimate import base_state_feet, estimate_torso
+from quadnav.planning.steps.validity import kinematically_valid
+
+DL = 0.175
+GRANULARITY = 0.1
+
+
+def all_stances(plan) -> np.ndarray:
+    return np.vstack([plan.initial[None], plan.stances])
+
+
+def step_lengths(plan) -> np.ndarray:
+    before = all_stances(plan)[:-1]
+    return np.linalg.norm(plan.targets[:, :2] - before[np.arange(plan.n_steps), plan.legs - 1, :2], axis=1)
+
+
+@pytest.fixture(scope="module")
+def flat():
+    return flat_maps()
+
+
+@pytest.fixture(scope="module")
+def flat_plan(flat):
+    from conftest import make_reach, make_robot
+
+    return AStarStepPlanner().plan(flat, straight_path(), make_robot(), make_reach(), (0.0, 0.0, 0.0), (4.0, 0.0, 0.0))
+
+
+def test_flat_reaches_the_goal_standing_square(flat_plan):
+    final = estimate_torso(flat_plan.stances[-1])
+    assert np.hypot(final[0] - 4.0, final[1]) < 0.1 and abs(final[2]) < 0.1
+    # a whole number of cycles, ending on the goal's base-state feet (to the foothold grid)
+    assert flat_plan.n_steps % 4 == 0
+    np.testing.assert_allclose(
+        flat_plan.stances[-1, :, :2], base_state_feet(np.array(BASE), np.array([4.0, 0.0, 0.0])), atol=0.5 * GRANULARITY + 1e-9
+    )
+
+
+def test_flat_moves_legs_in_the_step_order(flat_plan):
+    assert flat_plan.n_steps >= 4 * 4.0 / (DL + GRANULARITY)  # no leaps
+    expected = np.resize([3, 2, 4, 1], flat_plan.n_steps)
+    np.testing.assert_array_equal(flat_plan.legs, expected)
+    # exactly one foot moves per step, the one named
+    stances = all_stances(flat_plan)
+    moved = np.any(stances[1:] != stances[:-1], axis=2)
+    assert np.all(moved.sum(axis=1) <= 1)
+    assert np.all(moved[np.arange(flat_plan.n_steps), flat_plan.legs - 1] | ~moved.any(axis=1))
+
+
+def test_flat_steps_are_about_dl(flat_plan):
+    lengths = step_lengths(flat_plan)
+    # footholds sit on a 0.1 m grid, so a step of dL = 0.175 m lands within one grid cell of it
+    assert np.all(np.abs(lengths[:-4] - DL) <= GRANULARITY), lengths
+    assert np.median(lengths) == pytest.approx(DL, abs=GRANULARITY / 2)
+
+
+def test_flat_every_state_is_valid(flat_plan):
+    from conftest import make_reach
+
+    assert np.all(kinematically_valid(all_stances(flat_plan), make_reach().pair_distance))
+
+
+def test_flat_reports_search_metrics_and_margin(flat_plan):
+    assert flat_plan.expansions >= flat_plan.n_steps and flat_plan.search_s > 0
+    # the crawl's support triangle from a square robosimian stance: a third of the shortest altitude
+    square_margin = 1.34 * 1.22 / np.hypot(1.34, 1.22) / 3
+    assert flat_plan.min_stability_margin_m == pytest.approx(square_margin, abs=0.03)
+    stances = all_stances(flat_plan)[:-1, :, :2]
+    assert flat_plan.min_stability_margin_m == pytest.approx(
+        stance_margin(stances, flat_plan.legs, "support_centroid").min()
+    )
+    assert flat_plan.indices.shape == (flat_plan.n_steps + 1, 4)
+
+
+def test_report_shift_settles_at_eight_fifths_dl(flat, robot, reach):
+    # without the phase correction each foot aims dL ahead of the *mean* of the feet
+    plan = AStarStepPlanner(phase_correction=False).plan(flat, straight_path(), robot, reach, (0, 0, 0), (4, 0, 0))
+    assert np.median(step_lengths(plan)) == pytest.approx(8 / 5 * DL, abs=GRANULARITY / 2)
+
+
+def test_no_foothold_above_the_cost_threshold(robot, reach):
+    maps = flat_maps(obstacle=(1.6, 0.5, 1.8, 0.7))  # a 0.2 m box on the left feet's line
+    plan = AStarStepPlanner().plan(maps, straight_path(), robot, reach, (0, 0, 0), (4, 0, 0))
+    xy = all_stances(plan)[..., :2].reshape(-1, 2)
+    cost = maps.cost.value_at(xy[:, 0], xy[:, 1])
+    ix, iy = maps.cost.world_to_cell(xy[:, 0], xy[:, 1])
+    assert np.all(maps.cost.data[iy, ix] <= 0.9)
+    inside = (xy[:, 0] >= 1.5) & (xy[:, 0] <= 1.9) & (xy[:, 1] >= 0.4) & (xy[:, 1] <= 0.8)
+    assert not inside.any()
+    assert np.all(np.isfinite(cost))
+    assert np.all(kinematically_valid(all_stances(plan), reach.pair_distance))
+
+
+def box_beside_costly_ground() -> TerrainMaps:
+    """A 0.5 m box with a cheap top just left of the left feet's line, and costly ground on the line."""
+    maps = flat_maps()
+    gx, gy = maps.height.mesh_xy()
+    along = (gx >= 1.5) & (gx <= 2.3)
+    maps.height.data[along & (gy >= 0.75) & (gy <= 1.1)] = 0.5
+    maps.cost.data[along & (gy >= 0.45) & (gy < 0.75)] = 0.9
+    return TerrainMaps(maps.height, maps.gradient, maps.cost, build_scatter(maps.height, maps.cost, 0.1, 0.9))
+
+
+def test_a_foothold_out_of_a_legs_vertical_reach_is_rejected(robot, reach):
+    # the cost map alone would put the left feet on the box top (cheap) rather than the costly ground
+    maps = box_beside_costly_ground()
+    anywhere = AStarStepPlanner(max_height_diff_m=10.0).plan(maps, straight_path(), robot, reach, (0, 0, 0), (4, 0, 0))
+    assert np.any(all_stances(anywhere)[..., 2] > 0.4)
+    plan = AStarStepPlanner().plan(maps, straight_path(), robot, reach, (0, 0, 0), (4, 0, 0))
+    assert np.all(all_stances(plan)[..., 2] < 0.3)
+
+
+def test_unreachable_goal_ends_with_no_step_plan_inside_the_budget(robot, reach):
+    maps = flat_maps(obstacle=(1.5, -1.5, 3.0, 1.5))  # an untraversable band across the whole map
+    planner = AStarStepPlanner(max_expansions=1500)
+    with pytest.raises(StageFailure) as info:
+        planner.plan(maps, straight_path(), robot, reach, (0, 0, 0), (4, 0, 0))
+    failure = info.value
+    assert failure.status == "no_step_plan"
+    assert 0 < failure.metrics["step_expansions"] <= 1500
+    assert failure.metrics["step_search_s"] > 0
+    assert "goal" in failure.message
+
+
+def test_the_wall_clock_budget_ends_the_search(robot, reach):
+    maps = flat_maps(obstacle=(1.5, -1.5, 3.0, 1.5))
+    with pytest.raises(StageFailure, match="max_time_s=0.05"):
+        AStarStepPlanner(max_time_s=0.05).plan(maps, straight_path(), robot, reach, (0, 0, 0), (4, 0, 0))
+
+
+def test_a_start_off_the_footholds_fails_clearly(robot, reach):
+    maps = flat_maps(obstacle=(0.4, 0.3, 1.0, 0.9))  # the front-left foot's start is on the box
+    with pytest.raises(StageFailure, match="limb 1"):
+        AStarStepPlanner().plan(maps, straight_path(), robot, reach, (0, 0, 0), (4, 0, 0))
+
+
+def test_turning_path_is_followed(flat, robot, reach):
+    # a quarter arc of radius 2 m: the estimated torso ends at the goal heading
+    theta = np.linspace(0.0, np.pi / 2, 60)
+    poses = np.column_stack([2.0 * np.sin(theta), 2.0 - 2.0 * np.cos(theta), theta]) + (1.0, -1.0, 0.0)
+    from quadnav.planning.body.base import BodyPath
+
+    maps = flat_maps(region=(-1.5, -2.5, 5.5, 3.5))
+    goal = tuple(poses[-1])
+    plan = AStarStepPlanner().plan(maps, BodyPath(poses, 0.0, 0, 0.0), robot, reach, tuple(poses[0]), goal)
+    final = estimate_torso(plan.stances[-1])
+    assert np.hypot(final[0] - goal[0], final[1] - goal[1]) < 0.1
+    assert abs(final[2] - goal[2]) < 0.1
+    assert np.all(kinematically_valid(all_stances(plan), reach.pair_distance))
+
+
+def test_the_plan_is_deterministic(flat, robot, reach):
+    a = AStarStepPlanner().plan(flat, straight_path(), robot, reach, (0, 0, 0), (4, 0, 0))
+    b = AStarStepPlanner().plan(flat, straight_path(), robot, reach, (0, 0, 0), (4, 0, 0))
+    np.testing.assert_array_equal(a.indices, b.indices)
+
+
+@pytest.mark.parametrize(
+    ("params", "key"),
+    [
+        ({"dl": -1.0}, "planner.steps.dl=-1.0"),
+        ({"w_x": -2.0}, "planner.steps.w_x=-2.0"),
+        ({"max_expansions": 0}, "planner.steps.max_expansions=0"),
+        ({"heuristic": "magic"}, "planner.steps.heuristic=magic"),
+        ({"stability_point": "knee"}, "planner.steps.stability_point=knee"),
+        ({"successor_radius": 0.0}, "planner.steps.successor_radius=0.0"),
+        ({"w_typo": 1.0}, "unknown parameter"),
+    ],
+)
+def test_bad_parameters_name_the_key(params, key):
+    with pytest.raises(ConfigError, match=key.replace(".", r"\.")):
+        AStarStepPlanner(**params)

@@ -1,0 +1,102 @@
+"""Known answers for the step planner's geometry: torso estimate, validity, support margin, path track."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from conftest import BASE, make_reach
+
+from quadnav.planning.steps.path_track import PathTrack
+from quadnav.planning.steps.stability import support_margin, triangle_margin
+from quadnav.planning.steps.torso_estimate import base_state_feet, estimate_torso
+from quadnav.planning.steps.validity import invalid_reasons, kinematically_valid, segments_cross
+
+SQUARE = np.array(BASE)
+
+
+def test_torso_of_a_rotated_base_state_is_its_pose():
+    poses = np.array([[1.0, -2.0, 0.0], [0.5, 0.5, 0.7], [-3.0, 1.0, -2.5]])
+    feet = base_state_feet(SQUARE, poses)
+    assert feet.shape == (3, 4, 2)
+    np.testing.assert_allclose(estimate_torso(feet), poses, atol=1e-12)
+
+
+def test_torso_yaw_follows_the_back_to_front_vectors():
+    feet = SQUARE.copy()
+    feet[0] += (0.0, 0.2)  # front left moved left: v_l turns left, v_r unchanged
+    yaw = estimate_torso(feet)[2]
+    assert yaw == pytest.approx(np.arctan2(0.2, 2 * 1.34))
+
+
+def test_segments_cross_known_answers():
+    a, b = np.array([0.0, 0.0]), np.array([1.0, 1.0])
+    assert segments_cross(a, b, np.array([0.0, 1.0]), np.array([1.0, 0.0]))
+    assert not segments_cross(a, b, np.array([2.0, 0.0]), np.array([3.0, 0.0]))
+    assert segments_cross(a, b, np.array([1.0, 1.0]), np.array([2.0, 0.0]))  # touching counts
+
+
+def test_base_state_is_valid_and_a_crossed_state_is_not():
+    reach = make_reach()
+    assert kinematically_valid(SQUARE, reach.pair_distance)
+    crossed = SQUARE.copy()
+    crossed[[0, 1]] = crossed[[1, 0]]  # front feet swapped: the left and right segments cross
+    assert invalid_reasons(crossed, reach.pair_distance)["crossed"]
+    assert not kinematically_valid(crossed, reach.pair_distance)
+    # the crossing rule rejects it on its own, whatever the distance ranges allow
+    anything = np.zeros((4, 4, 2))
+    anything[..., 1] = 10.0
+    assert kinematically_valid(SQUARE, anything)
+    assert not kinematically_valid(crossed, anything)
+
+
+def test_a_stretched_state_is_rejected_by_distance():
+    reach = make_reach()
+    stretched = SQUARE.copy()
+    stretched[0, 0] += 0.5  # front left 0.5 m ahead: front-back 1.84 m > 1.6 m
+    reasons = invalid_reasons(stretched, reach.pair_distance)
+    assert reasons["distance"] and not reasons["crossed"]
+    assert not kinematically_valid(stretched, reach.pair_distance)
+    squeezed = SQUARE.copy()
+    squeezed[[0, 3], 1] -= 0.4  # left feet 0.4 m inwards: left-right 0.82 m < 1.0 m
+    assert not kinematically_valid(squeezed, reach.pair_distance)
+
+
+def test_a_mirror_image_stance_is_rejected():
+    reach = make_reach()
+    mirrored = SQUARE * (1.0, -1.0)  # left feet on the right: no crossing, same distances
+    reasons = invalid_reasons(mirrored, reach.pair_distance)
+    assert reasons["mirrored"] and not reasons["crossed"] and not reasons["distance"]
+
+
+def test_validity_is_vectorised():
+    reach = make_reach()
+    many = np.repeat(SQUARE[None], 5, axis=0)
+    many[1, 0, 0] += 0.5
+    many[3, [0, 1]] = many[3, [1, 0]]
+    np.testing.assert_array_equal(kinematically_valid(many, reach.pair_distance), [1, 0, 1, 0, 1])
+
+
+def test_triangle_margin_known_answers():
+    tri = np.array([[0.0, 0.0], [4.0, 0.0], [0.0, 3.0]])
+    assert triangle_margin(np.array([1.0, 1.0]), tri) == pytest.approx(1.0)  # incentre, inradius 1
+    assert triangle_margin(np.array([1.0, -0.5]), tri) == pytest.approx(-0.5)
+    assert triangle_margin(np.array([1.0, 1.0]), tri[::-1]) == pytest.approx(1.0)  # either orientation
+
+
+def test_square_stance_margin_is_zero_at_the_centre_and_positive_at_the_support_centroid():
+    # back right swings: support FL, FR, BL, whose hypotenuse FR-BL passes the centre
+    assert support_margin(SQUARE, 3, np.zeros(2)) == pytest.approx(0.0, abs=1e-12)
+    centroid = SQUARE[[0, 1, 3]].mean(axis=0)
+    altitude = 1.34 * 1.22 / np.hypot(1.34, 1.22)
+    assert support_margin(SQUARE, 3, centroid) == pytest.approx(altitude / 3)
+
+
+def test_path_track_projects_and_clamps():
+    track = PathTrack(np.array([[0.0, 0.0, 0.0], [2.0, 0.0, 0.0], [2.0, 2.0, np.pi / 2]]))
+    assert track.length == pytest.approx(4.0)
+    assert track.project(np.array([1.0, 0.3])) == pytest.approx(1.0)
+    assert track.project(np.array([2.5, 1.0])) == pytest.approx(3.0)
+    np.testing.assert_allclose(track.pose_at(3.0), [2.0, 1.0, np.pi / 4])
+    np.testing.assert_allclose(track.pose_at(9.0), [2.0, 2.0, np.pi / 2])
+    single = PathTrack(np.array([[1.0, 1.0, 0.3]]))
+    np.testing.assert_allclose(single.pose_at(single.project(np.zeros(2)) + 0.2), [1.0, 1.0, 0.3])

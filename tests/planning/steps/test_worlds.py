@@ -1,0 +1,123 @@
+"""The step planner on the report's three built-in worlds, through the config and the pipeline stages."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from hydra.core.global_hydra import GlobalHydra
+from hydra.errors import MissingConfigException
+
+from quadnav.config import build, compose
+from quadnav.errors import StageFailure
+from quadnav.maps.cost import CostModel
+from quadnav.maps.gradient import gradient_map
+from quadnav.maps.height import HeightMapper
+from quadnav.maps.scatter import build_scatter
+from quadnav.maps.terrain import TerrainMaps
+from quadnav.planning.body.base import BodyPlanner
+from quadnav.planning.steps.base import StepPlanner
+from quadnav.planning.steps.torso_estimate import estimate_torso
+from quadnav.planning.steps.validity import kinematically_valid
+from quadnav.robot.model import RobotModel
+from quadnav.world.world import WorldGenerator
+
+
+def _compose(*overrides: str):
+    try:
+        return compose(list(overrides))
+    except MissingConfigException as exc:  # a config group another stage's author has not written yet
+        pytest.skip(f"config incomplete: {exc}".splitlines()[0])
+    finally:
+        GlobalHydra.instance().clear()
+
+
+class Inputs:
+    """Everything the steps stage receives, made by the stages before it (as pipeline.run does)."""
+
+    def __init__(self, world_name: str) -> None:
+        cfg = _compose(f"world={world_name}")
+        self.cfg = cfg
+        self.world = build(cfg.world, WorldGenerator, "world").build()
+        self.robot = build(cfg.robot, RobotModel, "robot")
+        height = build(cfg.heightmap, HeightMapper, "heightmap").build(self.world, np.random.default_rng(0))
+        gradient = gradient_map(height)
+        cost = build(cfg.costmap, CostModel, "costmap").build(height, gradient)
+        self.maps = TerrainMaps(height, gradient, cost, build_scatter(height, cost, **cfg.scatter))
+        body = build(cfg.planner.body, BodyPlanner, "planner/body")
+        self.path = body.plan(self.maps, self.world.region, self.robot.spec.base_state, self.world.start, self.world.goal)
+        self.planner = build(cfg.planner.steps, StepPlanner, "planner/steps")
+
+    def plan(self, planner: StepPlanner | None = None, goal=None):
+        w = self.world
+        return (planner or self.planner).plan(
+            self.maps, self.path, self.robot.spec, self.robot.reach, w.start, goal or w.goal
+        )
+
+
+@pytest.fixture(scope="module", params=["flat", "obstacle", "fractal"])
+def world_plan(request):
+    inputs = Inputs(request.param)
+    return request.param, inputs, inputs.plan()
+
+
+def stances_of(plan) -> np.ndarray:
+    return np.vstack([plan.initial[None], plan.stances])
+
+
+def test_every_world_reaches_its_goal_with_valid_states(world_plan):
+    name, inputs, plan = world_plan
+    gx, gy, gyaw = inputs.world.goal
+    final = estimate_torso(plan.stances[-1])
+    assert np.hypot(final[0] - gx, final[1] - gy) < 0.1, name
+    np.testing.assert_array_equal(plan.legs, np.resize(inputs.robot.spec.step_order, plan.n_steps))
+    assert np.all(kinematically_valid(stances_of(plan), inputs.robot.reach.pair_distance))
+    # no foothold on a cell above the scatter list's cost threshold
+    xy = stances_of(plan)[..., :2].reshape(-1, 2)
+    ix, iy = inputs.maps.cost.world_to_cell(xy[:, 0], xy[:, 1])
+    assert np.all(inputs.maps.cost.data[iy, ix] <= inputs.cfg.scatter.max_cost)
+    assert plan.min_stability_margin_m > 0.1
+
+
+def test_flat_world_steps_are_about_dl(world_plan):
+    name, inputs, plan = world_plan
+    if name != "flat":
+        pytest.skip("flat world only")
+    before = stances_of(plan)[:-1]
+    lengths = np.linalg.norm(plan.targets[:, :2] - before[np.arange(plan.n_steps), plan.legs - 1, :2], axis=1)
+    dl = inputs.cfg.planner.steps.dl
+    assert np.all(np.abs(lengths - dl) <= inputs.cfg.scatter.granularity), lengths
+
+
+def test_obstacle_world_puts_no_foot_on_an_obstacle(world_plan):
+    name, inputs, plan = world_plan
+    if name != "obstacle":
+        pytest.skip("obstacle world only")
+    xy = stances_of(plan)[..., :2].reshape(-1, 2)
+    tall = {k: m for k, m in inputs.world.obstacles.items() if m.bounds[1, 2] > 0.3}  # the low platform is walkable
+    assert tall
+    for box_name, mesh in tall.items():
+        (x0, y0, _), (x1, y1, _) = mesh.bounds
+        inside = (xy[:, 0] >= x0) & (xy[:, 0] <= x1) & (xy[:, 1] >= y0) & (xy[:, 1] <= y1)
+        assert not inside.any(), box_name
+
+
+def test_a_goal_off_the_path_ends_with_no_step_plan_inside_the_budget(world_plan):
+    name, inputs, _ = world_plan
+    if name != "obstacle":
+        pytest.skip("one world is enough")
+    # the goal on top of box_a: the path ends beside it, the torso can never get there
+    planner = build({**inputs.cfg.planner.steps, "max_expansions": 1000}, StepPlanner, "planner/steps")
+    with pytest.raises(StageFailure) as info:
+        inputs.plan(planner, goal=(4.0, 2.6, 0.0))
+    assert info.value.status == "no_step_plan"
+    assert info.value.metrics["step_expansions"] <= 1000
+
+
+def test_pipeline_writes_the_step_metrics(tmp_path):
+    cfg = _compose("world=flat", "stop_after=steps")
+    from quadnav import pipeline
+
+    row = pipeline.run(cfg, tmp_path / "run")
+    assert row["status"] == "ok", row["message"]
+    assert row["n_steps"] > 0 and row["step_expansions"] >= row["n_steps"] and row["step_search_s"] > 0
+    assert (tmp_path / "run" / "plan.pkl").exists()
