@@ -3,7 +3,8 @@
     PYTHONPATH=. python benchmarks/bench_body.py [--seeds 5] [--worlds flat obstacle fractal]
 
 Builds each world's maps with the default height mapper and cost model, then plans with
-A* (defaults; and with the report's heuristic alone), OMPL RRTConnect (defaults) and
+A* (defaults; with the report's heuristic alone; weighted, w_h = 1.5), OMPL RRTConnect
+(defaults) and
 OMPL RRTstar (1 s), each over several seeds (the A* is deterministic: its seeds repeat
 the plan for timing). The first line times a fixed Python loop, to tell a loaded machine
 from a slow planner. Prints median time, expansions (OMPL: validity checks), path cost
@@ -54,6 +55,7 @@ def world_maps(name: str):
 PLANNERS = {
     "astar": lambda seed: AStarBodyPlanner(),
     "astar-report-h": lambda seed: AStarBodyPlanner(heuristic="report"),
+    "astar-w_h=1.5": lambda seed: AStarBodyPlanner(w_h=1.5),  # weighted A*: bounded-suboptimal
     "ompl-RRTConnect": lambda seed: OmplBodyPlanner(seed=seed),
     "ompl-RRTstar-1s": lambda seed: OmplBodyPlanner(planner="RRTstar", time_limit_s=1.0, seed=seed),
 }

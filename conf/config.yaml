@@ -30,6 +30,9 @@ stop_after: null
 hydra:
   job:
     chdir: false
+  callbacks:
+    progress:  # "jobs done / total, failures so far" on the terminal during sweeps
+      _target_: quadnav.progress.SweepProgress
   run:
     # sub-second part, so two runs started in the same second do not share a directory
     dir: results/runs/${now:%Y-%m-%d}/${now:%H-%M-%S.%f}_${hydra.runtime.choices.world}

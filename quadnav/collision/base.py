@@ -31,7 +31,10 @@ class CollisionChecker(ABC):
     the torso pose ``(7,)`` (x, y, z, qx, qy, qz, qw), the joint vector and ``stance``
     ``(4,)`` bools (limb order 1..4): a stance foot's contact with the ground up to
     ``stance_tolerance`` metres deep is not a collision. Adjacent links and the spec's
-    allowed pairs are never self-collisions.
+    allowed pairs are never self-collisions. Returns a ``CollisionReport`` (colliding link
+    pairs and links; a collision is reported, never raised). The constructor raises
+    ``ConfigError`` for bad parameters and ``InputError`` for robot or world geometry the
+    backend cannot load.
     """
 
     stance_tolerance: float = 0.02

@@ -59,7 +59,7 @@ class FclChecker(SceneChecker):
     def _pair_depths(self, pairs: np.ndarray) -> np.ndarray:
         return np.array([self._depth(self.objs[a], self.objs[b]) for a, b in pairs])
 
-    def _world_distances(self, idx: np.ndarray) -> np.ndarray:
+    def _world_distances(self, idx: np.ndarray, meshes: list[np.ndarray]) -> np.ndarray:
         """Exact signed distances for spheres (the centre's distance to the nearest triangle,
         signed by its normal, minus the radius); for other shapes exact when apart and
         ``-1e-9`` ("touching, depth unknown") when penetrating, because FCL's
@@ -71,16 +71,18 @@ class FclChecker(SceneChecker):
                 centre = obj.getTranslation()
                 self._probe.setTranslation(centre)
                 d = np.inf
-                for m, w in enumerate(self.world_objs):
+                for m in meshes[n]:
+                    w = self.world_objs[m]
                     res = fcl.DistanceResult()
                     # mesh first: python-fcl reports b1 / nearest_points[0] for it (world frame,
                     # the world objects sit at the identity)
                     dist = fcl.distance(w, self._probe, self._preq, res) + 1e-7  # + the probe's radius
                     d = min(d, self.signed_by_normal(centre, dist, m, res.b1, np.asarray(res.nearest_points[0])))
                 d -= self.obj_radius[k]
-            elif any(self._depth(obj, w) > 0 for w in self.world_objs):
+            elif any(self._depth(obj, self.world_objs[m]) > 0 for m in meshes[n]):
                 d = -1e-9
             else:
-                d = min(fcl.distance(obj, w, self._dreq, fcl.DistanceResult()) for w in self.world_objs)
+                worlds = [self.world_objs[m] for m in meshes[n]]
+                d = min((fcl.distance(obj, w, self._dreq, fcl.DistanceResult()) for w in worlds), default=np.inf)
             out[n] = d if d <= self.horizon else np.inf
         return out

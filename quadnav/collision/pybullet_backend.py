@@ -30,15 +30,23 @@ class PybulletChecker(SceneChecker):
         self.probe = pb.createMultiBody(baseMass=0, baseCollisionShapeIndex=probe, physicsClientId=cid)
         self._centre: dict[int, np.ndarray] = {}
         self.world_bodies = []
+        self.world_convex = []  # convex meshes (boxes, platforms) are solids; others surfaces
         for mesh in self.meshes:
-            shape = pb.createCollisionShape(
-                pb.GEOM_MESH,
-                vertices=np.asarray(mesh.vertices).tolist(),
-                indices=np.asarray(mesh.faces).reshape(-1).tolist(),
-                flags=pb.GEOM_FORCE_CONCAVE_TRIMESH,
-                physicsClientId=cid,
-            )
+            convex = bool(mesh.is_watertight and mesh.is_convex)
+            if convex:
+                shape = pb.createCollisionShape(
+                    pb.GEOM_MESH, vertices=np.asarray(mesh.vertices).tolist(), physicsClientId=cid
+                )
+            else:
+                shape = pb.createCollisionShape(
+                    pb.GEOM_MESH,
+                    vertices=np.asarray(mesh.vertices).tolist(),
+                    indices=np.asarray(mesh.faces).reshape(-1).tolist(),
+                    flags=pb.GEOM_FORCE_CONCAVE_TRIMESH,
+                    physicsClientId=cid,
+                )
             self.world_bodies.append(pb.createMultiBody(baseMass=0, baseCollisionShapeIndex=shape, physicsClientId=cid))
+            self.world_convex.append(convex)
 
     def _shape(self, s: Shape) -> int:
         cid = self.client
@@ -64,25 +72,32 @@ class PybulletChecker(SceneChecker):
         d = np.array([self._closest(self.bodies[a], self.bodies[b], 0.0) for a, b in pairs])
         return np.where(d < 0, -d, 0.0)
 
-    def _world_distances(self, idx: np.ndarray) -> np.ndarray:
-        """Signed distances. Spheres: their centre's distance to the world minus the radius
-        (a concave mesh is a surface, so a sphere wholly under the ground would touch no
-        triangle); the centre is inside when the nearest surface point is mostly above it."""
+    def _world_distances(self, idx: np.ndarray, meshes: list[np.ndarray]) -> np.ndarray:
+        """Signed distances. Convex world meshes are solids (GJK/EPA depths). Against a
+        concave mesh (a surface), a sphere's distance is its centre's distance minus the
+        radius, the centre being under the surface when the nearest point is mostly above
+        it: so a foot sunk wholly under the terrain is still seen."""
         out = np.empty(len(idx))
         cid = self.client
         for n, k in enumerate(idx):
             if not self.obj_sphere[k]:
-                out[n] = min(self._closest(self.bodies[k], w, self.horizon) for w in self.world_bodies)
+                out[n] = min((self._closest(self.bodies[k], self.world_bodies[m], self.horizon) for m in meshes[n]), default=np.inf)
                 continue
             centre, r = self._centre[int(k)], self.obj_radius[k]
             pb.resetBasePositionAndOrientation(self.probe, centre, (0, 0, 0, 1), physicsClientId=cid)
-            best, below = np.inf, False
-            for w in self.world_bodies:
+            d = np.inf
+            for m in meshes[n]:
+                w, convex = self.world_bodies[m], self.world_convex[m]
+                if convex:
+                    d = min(d, self._closest(self.bodies[k], w, self.horizon))
+                    continue
+                best, below = np.inf, False
                 for p in pb.getClosestPoints(self.probe, w, distance=self.horizon + r, physicsClientId=cid):
                     if p[8] < best:
                         v = centre - np.asarray(p[6])
                         best, below = p[8], v[2] < -0.5 * float(np.linalg.norm(v))
-            d = (-best if below else best) + 1e-6 - r if np.isfinite(best) else np.inf  # + the probe radius
+                if np.isfinite(best):
+                    d = min(d, (-best if below else best) + 1e-6 - r)  # + the probe radius
             out[n] = d if d <= self.horizon else np.inf
         return out
 

@@ -115,6 +115,7 @@ class SceneChecker(CollisionChecker):
         self.meshes = world.meshes
         self.height = HeightBound(self.meshes, float(height_cell))
         self.world_top = float(np.max([m.bounds[1, 2] for m in self.meshes])) if self.meshes else -np.inf
+        self.mesh_bounds = np.array([m.bounds for m in self.meshes]).reshape(-1, 2, 3)
         self.obj_sphere = np.array([s.kind == "sphere" for _, s in self.objects])
         self.face_normals = [np.asarray(m.face_normals) for m in self.meshes]
         self.foot_links = set(int(i) for i in robot.foot_index)
@@ -131,9 +132,10 @@ class SceneChecker(CollisionChecker):
         """Penetration depth (>0) of each object pair ``(m, 2)``; 0 where they do not touch."""
 
     @abstractmethod
-    def _world_distances(self, idx: np.ndarray) -> np.ndarray:
+    def _world_distances(self, idx: np.ndarray, meshes: list[np.ndarray]) -> np.ndarray:
         """Signed distance of each object in ``idx`` to the world (negative: penetration);
-        +inf beyond ``self.horizon``."""
+        +inf beyond ``self.horizon``. ``meshes[n]`` lists the world meshes (indices into
+        ``self.meshes``) whose bounds come within the horizon of object ``idx[n]``."""
 
     def signed_by_normal(self, centre: np.ndarray, distance: float, mesh_index: int, face: int, nearest: np.ndarray) -> float:
         """Sign an unsigned point-to-mesh ``distance``: negative when ``centre`` lies behind
@@ -172,7 +174,12 @@ class SceneChecker(CollisionChecker):
                 self_pairs.add((names[la], names[lb]))
         link_dist: dict[int, float] = {}
         if len(near):
-            for o, d in zip(near, self._world_distances(near), strict=True):
+            # which meshes' bounding boxes each near object's sphere (plus the horizon) reaches
+            reach = (self.obj_radius[near] + self.horizon)[:, None, None]
+            c = centres[near][:, None, :]
+            hit = np.all((c + reach >= self.mesh_bounds[None, :, 0]) & (c - reach <= self.mesh_bounds[None, :, 1]), axis=-1)
+            meshes = [np.flatnonzero(row) for row in hit]
+            for o, d in zip(near, self._world_distances(near, meshes), strict=True):
                 link = int(self.obj_link[o])
                 link_dist[link] = min(link_dist.get(link, np.inf), float(d))
         env_links, min_env = [], np.inf

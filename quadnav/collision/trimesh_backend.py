@@ -57,9 +57,11 @@ class TrimeshChecker(SceneChecker):
         hits = [self.managers[a].in_collision_other(self.managers[b]) for a, b in pairs]
         return np.where(hits, 1e-9, 0.0)
 
-    def _world_distances(self, idx: np.ndarray) -> np.ndarray:
+    def _world_distances(self, idx: np.ndarray, meshes: list[np.ndarray]) -> np.ndarray:
         out = np.full(len(idx), np.inf)
         for n, k in enumerate(idx):
+            if not len(meshes[n]):  # no world mesh's bounds within reach (queried as a whole)
+                continue
             manager = self.managers[k]
             if self.obj_sphere[k]:
                 centre = self._centre[int(k)]

@@ -51,7 +51,8 @@ class Gait(ABC):
 
     ``run`` receives the FootstepPlan, the TerrainMaps, the RobotModel and a
     CollisionChecker; returns a Motion. Infeasible ticks are flagged in the Motion
-    (``ik_ok`` False, collision flags), never raised.
+    (``ik_ok`` False, collision flags), never raised; the constructor raises
+    ``ConfigError`` for bad parameters.
     """
 
     @abstractmethod

@@ -25,6 +25,7 @@ from quadnav.io.trace_topics import LEG_COLORS
 from quadnav.robot.spec import LIMB_NAMES
 
 DPI = 110
+LEG_MARKERS = ("^", "v", "s", "o")  # limbs 1 FL, 2 FR, 3 BR, 4 BL
 
 
 def _figure(w: float, h: float, ncols: int = 1, nrows: int = 1):
@@ -67,7 +68,11 @@ def cost_map_figure(path: Path, state) -> Path:
     fig.colorbar(im, ax=ax_h, label="height (m)", shrink=0.8)
     ax_h.set_title("height map")
     cost = np.where(np.isfinite(maps.cost.data), maps.cost.data, np.nan)
-    im = ax_c.imshow(cost, origin="lower", extent=_extent(maps.cost), cmap="magma_r", vmin=0.0)
+    top = np.nanmax(cost) if np.isfinite(cost).any() else 1.0
+    vmax = 1.0 if top <= 1.0 else float(top)  # normalised costs: keep 0..1 so maps compare
+    im = ax_c.imshow(
+        cost, origin="lower", extent=_extent(maps.cost), cmap="magma_r", vmin=0.0, vmax=vmax
+    )
     fig.colorbar(im, ax=ax_c, label="foothold cost", shrink=0.8)
     ax_c.set_title("foothold cost map")
     for ax in (ax_h, ax_c):
@@ -99,10 +104,14 @@ def _overlay(ax, state) -> None:
             ax.scatter(
                 pts[:, 0],
                 pts[:, 1],
-                s=14,
+                s=16,
+                marker=LEG_MARKERS[
+                    limb - 1
+                ],  # feet retrace each other's footholds: shape tells them apart
                 color=LEG_COLORS[limb - 1][:3],
                 edgecolors="k",
                 lw=0.3,
+                alpha=0.85,
                 label=f"{limb} {LIMB_NAMES[limb].replace('_', ' ')}",
                 zorder=3,
             )

@@ -281,14 +281,17 @@ def to_markdown(df: pd.DataFrame, digits: int = 3) -> str:
 
 
 def report_rows() -> pd.DataFrame:
-    return pd.DataFrame([{**r, "source": "report", "status": "ok"} for r in REPORT_RESULTS])
+    rows = [
+        {**r, "source": "report", "experiment": "report", "status": "ok"} for r in REPORT_RESULTS
+    ]
+    return pd.DataFrame(rows)
 
 
 def build_table(df: pd.DataFrame, by: Sequence[str] = ()) -> tuple[pd.DataFrame, pd.DataFrame]:
     """(CSV table, Markdown table) of the loaded rows."""
     if by:
         table = group(df, by)
-        return table, table
+        return table, table.dropna(axis=1, how="all")
     df = order_rows(df)
     return layout(df, markdown=False), layout(df, markdown=True)
 

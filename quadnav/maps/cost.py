@@ -12,7 +12,8 @@ class CostModel(ABC):
 
     Receives the ``height`` GridMap and the ``gradient`` GridMap (layers ``x``, ``y``);
     returns a GridMap named ``cost`` on the same grid, values in [0, 1] (0 = ideal
-    foothold), NaN where the height is unknown. Raises ``ConfigError`` for bad parameters.
+    foothold), NaN where the height is unknown. Raises ``ConfigError`` (constructor) for
+    bad parameters and ``ValueError`` for a gradient map not on the height map's grid.
     """
 
     @abstractmethod

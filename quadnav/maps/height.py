@@ -14,7 +14,8 @@ from quadnav.world.world import World
 class HeightMapper(ABC):
     """Builds the height map of a World.
 
-    Receives the World; returns a ``GridMap`` named ``height`` whose cell centres span
+    ``build`` receives the World (and a ``np.random.Generator`` for mappers that simulate
+    sensor noise); returns a ``GridMap`` named ``height`` whose cell centres span
     ``world.region`` at ``self.resolution`` metres per cell, holding the highest terrain
     or obstacle surface above each centre, NaN where nothing was seen. Raises
     ``ConfigError`` for a resolution <= 0 and ``InputError`` for unusable sensor data.

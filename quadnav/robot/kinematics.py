@@ -17,7 +17,6 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from quadnav.robot.transforms import rotation_error
 from quadnav.robot.urdf import MOVABLE, Urdf
 
 
@@ -177,8 +176,15 @@ class LimbChains:
             ep = targets - fpos
             perr2 = np.sum(ep * ep, axis=-1)
             if orient:
-                er = rotation_error(rotations, frot)
+                # sin(angle) * axis of the error (cheap); the trace rules out angles past 90 deg,
+                # where a small sine would otherwise pass for convergence
+                er_m = rotations @ np.swapaxes(frot, -1, -2)
+                er = 0.5 * np.stack(
+                    [er_m[..., 2, 1] - er_m[..., 1, 2], er_m[..., 0, 2] - er_m[..., 2, 0], er_m[..., 1, 0] - er_m[..., 0, 1]],
+                    axis=-1,
+                )
                 rerr2 = np.sum(er * er, axis=-1)
+                rerr2 = np.where(np.trace(er_m, axis1=-2, axis2=-1) > 1.0, rerr2, 4.0)
                 done = (perr2 < tol2) & (rerr2 < atol2)
                 e = np.concatenate([ep, er * settings.orientation_weight], axis=-1)
             else:

@@ -12,7 +12,9 @@ class Simulator(ABC):
 
     ``replay`` receives the Motion, the World and the RobotModel; returns a dict of result
     columns (``sim_fell``, ``sim_torso_err_m`` ...) and may add a ``"trace"`` entry of
-    simulated poses for the MCAP writer.
+    simulated poses for the MCAP writer. Raises ``ConfigError`` (constructor) for bad
+    parameters and ``InputError`` for a motion or robot it cannot replay (empty, NaN, an
+    unloadable URDF); a robot that falls is a result (``sim_fell``), not an error.
     """
 
     @abstractmethod

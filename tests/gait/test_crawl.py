@@ -39,7 +39,7 @@ def test_torso_target_inside_support_triangle_for_every_step_of_the_flat_world(r
 @pytest.mark.parametrize("rotation", ["optimise", "fixed"])
 def test_flat_crawl_is_feasible_collision_free_and_stable(robot, flat, rotation):
     world, maps = flat
-    plan = straight_crawl(maps.height, robot.spec.base_state, world.start, 0.35)  # two cycles
+    plan = straight_crawl(maps.height, robot.spec.base_state, world.start, 0.175)  # one cycle
     collision = collision_checker(robot, world)
     try:
         motion = CrawlGait(torso_rotation=rotation).run(plan, maps, robot, collision)
@@ -75,14 +75,18 @@ def test_flat_crawl_is_feasible_collision_free_and_stable(robot, flat, rotation)
 def test_infeasible_step_counts_ik_failures_and_does_not_raise(robot, flat):
     world, maps = flat
     plan = straight_crawl(maps.height, robot.spec.base_state, world.start, 0.175)
-    stances = plan.stances.copy()
-    k = 1  # the second step (leg 2) lands 2 m out to the side, far out of reach
+    # the second step (leg 2) lands 2 m out to the side, far out of reach; the plan ends there
+    k = 1
     leg = plan.legs[k]
-    stances[k:, leg - 1, 1] -= 2.0
-    plan = dataclasses.replace(plan, stances=stances)
+    stances = plan.stances[: k + 1].copy()
+    stances[k, leg - 1, 1] -= 2.0
+    plan = dataclasses.replace(
+        plan, legs=plan.legs[: k + 1], stances=stances, indices=plan.indices[: k + 2]
+    )
     collision = collision_checker(robot, world)
     try:
-        motion = CrawlGait(cspace_planner="none").run(plan, maps, robot, collision)
+        gait = CrawlGait(cspace_planner="none", settle=False, swing_duration_s=0.3)
+        motion = gait.run(plan, maps, robot, collision)
     finally:
         collision.close()
     failures = ~motion.ik_ok

@@ -26,11 +26,24 @@ def robot():
 def nominal_walk(robot, n: int = 5) -> Motion:
     torso = np.array([robot.nominal_torso(0.5 + 0.05 * k, 1.0, 0.1 * k) for k in range(n)])
     q = np.tile(robot.nominal_q(), (n, 1))
-    q[:, 0] += 0.05 * np.arange(n)  # limb 1's first joint turns, so the links move relative to the torso
+    q[:, 0] += 0.05 * np.arange(
+        n
+    )  # limb 1's first joint turns, so the links move relative to the torso
     feet = np.array([robot.foot_positions(t, qq) for t, qq in zip(torso, q, strict=True)])
     ones = np.ones(n, dtype=bool)
-    return Motion(0.01, torso, q, feet, np.ones((n, 4), bool), ones, ~ones, ~ones, np.full(n, 0.1),
-                  np.zeros(n, int), joint_names=robot.joint_names)
+    return Motion(
+        0.01,
+        torso,
+        q,
+        feet,
+        np.ones((n, 4), bool),
+        ones,
+        ~ones,
+        ~ones,
+        np.full(n, 0.1),
+        np.zeros(n, int),
+        joint_names=robot.joint_names,
+    )
 
 
 def test_tf_reproduces_link_poses(tmp_path, robot):
@@ -61,7 +74,9 @@ def test_tf_reproduces_link_poses(tmp_path, robot):
     # every link with URDF geometry draws it; the shapes follow their link's frame
     entities = msgs["/scene/robot"][0]["entities"]
     assert len(entities) == len(robot.link_names)
-    with_geometry = [name for name, s in zip(robot.link_names, robot.link_shapes(), strict=True) if s]
+    with_geometry = [
+        name for name, s in zip(robot.link_names, robot.link_shapes(), strict=True) if s
+    ]
     drawn = {e["id"].removeprefix("link/"): e for e in entities}
     for name in with_geometry:
         e = drawn[name]

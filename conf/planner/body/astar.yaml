@@ -19,5 +19,6 @@ max_height_spread_m: 0.3 # the four feet's heights may differ by at most this (m
 body_clearance_m: 0.3    # ground under the torso (centre, halfway to each foot) may rise at most this above
                          # the feet's mean height (metres; null = off, the report's behaviour)
 max_expansions: 500000   # expansion budget; then status no_body_path
-time_budget_s: 5.0       # wall-clock budget of one plan (seconds); then status no_body_path
+time_budget_s: 20.0      # wall-clock budget of one plan (seconds); then no_body_path (load-dependent:
+                         # max_expansions is the reproducible limit)
 max_lattice_states: 20000000  # refuse bigger lattices (memory: ~40 bytes per state)

@@ -11,8 +11,8 @@ successor_radius: null   # candidate footholds within this of the desired one (m
 w_x: 20.0                # parabola weight of the error along the desired torso heading (per m^2)
 w_y: 5.0                 # parabola weight of the error across it (per m^2): dodging sideways round a blocked foothold is cheaper than overshooting
 w_c: 1.0                 # weight of the foothold cost map (normalised 0..1)
-w_stability: 1.0         # weight of the support-margin hinge (per metre short of the target); 0 = the report
-stability_target_m: 0.2  # support margins at or above this cost nothing (metres)
+w_stability: 10.0        # weight of the support-margin hinge (per metre short of the target); 0 = the report
+stability_target_m: 0.25 # support margins at or above this cost nothing (metres; robosimian's square stance: 0.30)
 stability_point: support_centroid  # torso position during a swing: support_centroid (where the crawl puts it) or torso (mean of the feet)
 w_h: 2.0                 # heuristic weight (per metre of path left): high enough that a good step lowers f (a fast, near-greedy search), low
                          # enough that overshooting the desired foothold does not pay (best overshoot ~ w_h / (8 w_x) m)

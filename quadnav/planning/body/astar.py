@@ -20,9 +20,9 @@
   unweighted by w_h) is below ``goal_threshold``; the exact goal pose is appended.
 
 Speed: the foot cost of every lattice state is computed up front in one vectorised pass
-(``Traversability.cost_grid``: ~10 ms for 100k states), the lattice carries a one-state
-border of untraversable states so a successor is one addition of a precomputed offset,
-and the heuristic and goal error are tables over the lattice; the search is
+(``Traversability.cost_grid``, tens of ms for the default 100k-state lattice), the lattice
+carries a one-state border of untraversable states so a successor is one addition of a
+precomputed offset, and the heuristic and goal error are tables over the lattice; the search is
 ``planning.search.astar`` in its Python-list mode.
 
 ``heuristic: terrain`` (an addition; ``report`` is Algorithm 3 alone) takes the larger of
@@ -74,7 +74,7 @@ class AStarBodyPlannerConfig(StateCostConfig):
     w_h: float = 1.0  # the report's heuristic weight
     goal_threshold: float = 0.25  # goal reached when the metric error is below this
     max_expansions: int = 500_000  # expansion budget, then no_body_path
-    time_budget_s: float = 5.0  # wall-clock budget, then no_body_path
+    time_budget_s: float = 20.0  # wall-clock budget, then no_body_path
     heuristic: str = "terrain"  # "report" (Algorithm 3) or "terrain" (also a 2-D Dijkstra bound)
     max_lattice_states: int = 20_000_000  # refuse lattices bigger than this (memory)
 
@@ -176,8 +176,12 @@ class AStarBodyPlanner(BodyPlanner):
         start = tuple(float(v) for v in start)
         goal = tuple(float(v) for v in goal)
         trav = cfg.traversability(maps, base_state)
-        for status, pose in (("invalid_start", start), ("invalid_goal", goal)):
-            if not math.isfinite(trav.cost_one(*pose)):
+        ends = np.array([start, goal])
+        end_cost = trav.cost(ends[:, 0], ends[:, 1], ends[:, 2])  # vectorised: no scalar tables
+        for status, pose, c in zip(
+            ("invalid_start", "invalid_goal"), (start, goal), end_cost, strict=True
+        ):
+            if not math.isfinite(c):
                 name, why = status.split("_")[1], trav.why_untraversable(*pose)
                 raise StageFailure(
                     status,
@@ -204,7 +208,7 @@ class AStarBodyPlanner(BodyPlanner):
         foot_cost[:, [0, -1], :] = np.inf  # the border outside the region
         foot_cost[:, :, [0, -1]] = np.inf
         h = cfg.w_h * err
-        if cfg.heuristic == "terrain":
+        if cfg.heuristic == "terrain" and cfg.w_h > 0:  # (w_h = 0 is Dijkstra: no bound)
             bound = cfg.w_h * self._terrain_bound(lat, foot_cost, goal)  # (ny, nx), every yaw
             h = np.maximum(h.reshape(lat.shape), bound[None]).ravel()
         s0 = lat.index_of(start)
@@ -246,7 +250,7 @@ class AStarBodyPlanner(BodyPlanner):
         d = np.array([goal[0] - last[0], goal[1] - last[1], wrap_angle(goal[2] - last[2])])
         if np.any(np.abs(d) > 1e-9):
             step = math.sqrt(float(np.dot(cfg.metric, d * d)))
-            cost += cfg.w_g * (trav.cost_one(*goal) + cfg.step_weight * step)
+            cost += cfg.w_g * (float(end_cost[1]) + cfg.step_weight * step)
             poses = np.vstack([poses, goal])
         poses[:, 2] = wrap_angle(poses[:, 2])
         return BodyPath(poses, float(cost), result.expansions, time.perf_counter() - t0)

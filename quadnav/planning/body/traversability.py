@@ -154,27 +154,39 @@ class Traversability:
 
         Equal to ``cost`` on the meshgrid, but much faster: for one yaw and one foot the
         feet sit on a shifted copy of the x-y lattice, so the cell indices and bilinear
-        weights are 1-D outer sums (one numpy call per yaw for all feet together).
+        weights are 1-D outer sums (one numpy call for all feet and a chunk of yaws).
         """
         xs, ys = np.asarray(xs, np.float64), np.asarray(ys, np.float64)
+        yaws = np.asarray(yaws, np.float64).reshape(-1)
         out = np.empty((len(yaws), len(ys), len(xs)))
-        for k, yaw in enumerate(np.asarray(yaws, np.float64).tolist()):
-            c, s = math.cos(yaw), math.sin(yaw)
-            fx = xs + (c * self.base[:, :1] - s * self.base[:, 1:])  # (4, nx)
-            fy = ys + (s * self.base[:, :1] + c * self.base[:, 1:])  # (4, ny)
-            v = self._bilinear_grid(fx, fy)  # (4, ny, nx)
-            bad = ~np.all(v <= self.cost_threshold, axis=0)
-            if self.max_spread is not None or self.clearance is not None:
-                z = self._height_grid(fx, fy)
-                if self.max_spread is not None:
-                    bad |= ~(z.max(axis=0) - z.min(axis=0) <= self.max_spread)
-                if self.clearance is not None:
-                    bx = xs + (c * self.body_pts[:, :1] - s * self.body_pts[:, 1:])
-                    by = ys + (s * self.body_pts[:, :1] + c * self.body_pts[:, 1:])
-                    rise = self._height_grid(bx, by).max(axis=0) - z.mean(axis=0)
-                    bad |= ~(rise <= self.clearance)
-            out[k] = np.where(bad, np.inf, v.sum(axis=0))
+        # several yaws per numpy call, in chunks of ~2M cells so memory stays small
+        per_yaw = len(self.base) * len(ys) * len(xs)
+        chunk = max(1, 120_000 // max(per_yaw, 1))
+        for k0 in range(0, len(yaws), chunk):
+            out[k0 : k0 + chunk] = self._cost_chunk(xs, ys, yaws[k0 : k0 + chunk])
         return out
+
+    def _points(self, pts: np.ndarray, xs, ys, yaws) -> tuple[np.ndarray, np.ndarray]:
+        """x ``(K*P, nx)``, y ``(K*P, ny)`` of the body-frame points ``pts`` (P, 2) at each yaw."""
+        c, s = np.cos(yaws)[:, None], np.sin(yaws)[:, None]
+        ox = (c * pts[:, 0] - s * pts[:, 1]).reshape(-1, 1)
+        oy = (s * pts[:, 0] + c * pts[:, 1]).reshape(-1, 1)
+        return xs + ox, ys + oy
+
+    def _cost_chunk(self, xs, ys, yaws) -> np.ndarray:
+        k, f, ny, nx = len(yaws), len(self.base), len(ys), len(xs)
+        fx, fy = self._points(self.base, xs, ys, yaws)
+        v = self._bilinear_grid(fx, fy).reshape(k, f, ny, nx)
+        bad = ~np.all(v <= self.cost_threshold, axis=1)  # NaN compares False
+        if self.max_spread is not None or self.clearance is not None:
+            z = self._height_grid(fx, fy).reshape(k, f, ny, nx)
+            if self.max_spread is not None:
+                bad |= ~(z.max(axis=1) - z.min(axis=1) <= self.max_spread)
+            if self.clearance is not None:
+                bx, by = self._points(self.body_pts, xs, ys, yaws)
+                zb = self._height_grid(bx, by).reshape(k, len(self.body_pts), ny, nx)
+                bad |= ~(zb.max(axis=1) - z.mean(axis=1) <= self.clearance)
+        return np.where(bad, np.inf, v.sum(axis=1))
 
     def _axis(self, grid, v: np.ndarray, axis: int) -> tuple[np.ndarray, np.ndarray]:
         """Per-axis (fractional index clipped as in value_at, inside-the-map mask)."""

@@ -14,15 +14,16 @@ What the search does, and where it departs from the report (each departure has a
   alone does not see a foothold on top of a wall next to the desired one).
 - **Cost** (Algorithm 6): the hybrid cost parabola
   ``w_x (X_d - X)^2 + w_y (Y_d - Y)^2 + w_c C(X, Y)`` around the desired foothold
-  ``(X_d, Y_d)``, with X along and Y across the desired torso heading (the report's world
-  axes when the robot heads along +x; a lower ``w_y`` makes stepping sideways round a
-  blocked foothold cheaper than overshooting it, which keeps the search narrow), the base-state foot when the torso is shifted along the body path by a
-  distance from the path point closest to the estimated torso (``torso_estimate.py``).
-  The report shifts by dL. Then, as every limb's target is dL ahead of the *mean* of the
-  feet, a crawl settles to steps of 8/5 dL, not the "end effector step distance" dL the
-  report means. With ``phase_correction`` (default) the shift is ``dL (1 - m/4)`` for the
-  m-th limb of the cycle (m = 0..3), which takes out the advance of the mean the cycle's
-  earlier steps made: every step is dL and the stance is square again after each cycle.
+  ``(X_d, Y_d)``: the base-state foot when the torso is shifted along the body path from
+  the path point closest to the estimated torso (``torso_estimate.py``). X is along and Y
+  across the desired torso heading (the report's world axes when the robot heads along
+  +x); a lower ``w_y`` makes a sideways dodge round a blocked foothold cheaper than an
+  overshoot, which keeps the search narrow. The report shifts by dL. Then, as every limb's
+  target is dL ahead of the *mean* of the feet, a crawl settles to steps of 8/5 dL, not
+  the "end effector step distance" dL the report means. With ``phase_correction``
+  (default) the shift is ``dL (1 - m/4)`` for the m-th limb of the cycle (m = 0..3), which
+  takes out the advance of the mean the cycle's earlier steps made: every step is dL and
+  the stance is square again after each cycle.
 - **Stability** (new; ``w_stability = 0`` reproduces the report): the report notes that its
   desired footholds ignore the other feet and the gait. A successor pays
   ``w_stability * max(0, stability_target_m - margin)``, where margin is the signed distance
@@ -31,11 +32,15 @@ What the search does, and where it departs from the report (each departure has a
   the crawl gait puts the torso, or the estimated torso). A hinge, not a reward: stances
   with a wide enough triangle cost nothing, so the search stays as greedy as the report's.
   The plan reports the minimum margin over the stances it swings a limb from.
-- **Heuristic** (Algorithm 7): ``w_h sqrt(h_wx dx^2 + h_wy dy^2 + h_wyaw dyaw^2)`` of the
-  estimated torso pose to the goal pose.
-- **Goal** (Algorithms 4, 8): the same weighted error below ``goal_threshold``; with
-  ``full_cycle_goal`` (default) also only after a whole number of cycles (the next limb is
-  the first of the step order), so the robot ends standing square on its goal footholds.
+- **Heuristic** (Algorithm 7's form on the estimated torso pose):
+  ``w_h' sqrt(h_wx rem^2 + h_wyaw dyaw^2)`` with ``rem`` the body path left after the
+  torso's closest point (``heuristic: path``, default; the report's straight distance to
+  the goal, ``h_wx dx^2 + h_wy dy^2``, misleads the search wherever the path detours) and
+  ``w_h' = w_h + 4 / dL * typical step cost`` with ``h_step_cost`` (default), so that on
+  costly terrain f does not grow along every branch.
+- **Goal** (Algorithms 4, 8): the weighted error to the goal pose below
+  ``goal_threshold``; with ``full_cycle_goal`` (default) only after whole cycles (the next
+  limb is the first of the step order), so the robot ends standing square on its footholds.
 - **Budgets**: ``max_expansions`` and ``max_time_s`` end the search with ``no_step_plan``.
 """
 
@@ -70,8 +75,8 @@ class AStarStepPlannerConfig:
     w_x: float = 20.0
     w_y: float = 5.0
     w_c: float = 1.0
-    w_stability: float = 1.0
-    stability_target_m: float = 0.2
+    w_stability: float = 10.0
+    stability_target_m: float = 0.25
     stability_point: str = "support_centroid"
     w_h: float = 2.0
     heuristic: str = "path"
@@ -106,7 +111,9 @@ def stance_margin(feet_xy: np.ndarray, swing_leg: np.ndarray | int, point: str) 
         p = f.mean(axis=-2)
     else:
         swing = np.broadcast_to(np.asarray(swing_leg) - 1, f.shape[:-2])
-        p = (f.sum(axis=-2) - np.take_along_axis(f, swing[..., None, None], axis=-2)[..., 0, :]) / 3.0
+        p = (
+            f.sum(axis=-2) - np.take_along_axis(f, swing[..., None, None], axis=-2)[..., 0, :]
+        ) / 3.0
     return support_margin(f, swing_leg, p)
 
 
@@ -155,7 +162,11 @@ class AStarStepPlanner(StepPlanner):
             "must be an integer > 0",
         )
         need("heuristic", c.heuristic in HEURISTICS, f"must be one of {', '.join(HEURISTICS)}")
-        need("stability_point", c.stability_point in STABILITY_POINTS, f"must be one of {', '.join(STABILITY_POINTS)}")
+        need(
+            "stability_point",
+            c.stability_point in STABILITY_POINTS,
+            f"must be one of {', '.join(STABILITY_POINTS)}",
+        )
         if c.successor_radius is not None:
             r = c.successor_radius
             need(
@@ -186,11 +197,16 @@ class AStarStepPlanner(StepPlanner):
         scatter = maps.scatter
         order = tuple(int(x) for x in robot.step_order)
         if sorted(order) != [1, 2, 3, 4]:
-            raise ConfigError(f"robot.step_order={list(order)}: must be a permutation of 1, 2, 3, 4")
+            raise ConfigError(
+                f"robot.step_order={list(order)}: must be a permutation of 1, 2, 3, 4"
+            )
 
         def fail(msg: str, expansions: int = 0) -> StageFailure:
             return StageFailure(
-                "no_step_plan", msg, step_search_s=time.perf_counter() - t0, step_expansions=expansions
+                "no_step_plan",
+                msg,
+                step_search_s=time.perf_counter() - t0,
+                step_expansions=expansions,
             )
 
         if len(scatter) == 0:
@@ -208,24 +224,32 @@ class AStarStepPlanner(StepPlanner):
         tree = scatter.tree
         gx, gy, gyaw = (float(v) for v in goal)
         path_heuristic = c.heuristic == "path"
-        w_h = c.w_h + (self._expected_step_cost(scatter, track) * 4.0 / c.dl if c.h_step_cost else 0.0)
+        w_h = c.w_h + (
+            self._expected_step_cost(scatter, track) * 4.0 / c.dl if c.h_step_cost else 0.0
+        )
 
         def goal_err(tx: float, ty: float, tyaw: float) -> float:
             dyaw = (tyaw - gyaw + math.pi) % (2.0 * math.pi) - math.pi
             return math.sqrt(c.h_wx * (tx - gx) ** 2 + c.h_wy * (ty - gy) ** 2 + c.h_wyaw * dyaw**2)
 
-        def heuristic(tx: np.ndarray, ty: np.ndarray, tyaw: np.ndarray, near: tuple | None = None) -> np.ndarray:
-            """Algorithm 7 on torso poses; ``near`` = (s, x, y, tangent) of a projected torso close by."""
+        def heuristic(
+            tx: np.ndarray, ty: np.ndarray, tyaw: np.ndarray, near: tuple | None = None
+        ) -> np.ndarray:
+            """Algorithm 7 on torso poses; ``near``: (s, x, y, tangent) of a torso nearby."""
             dyaw = wrap_angle(tyaw - gyaw)
             if path_heuristic:  # remaining length of the body path from the torso's closest point
                 if near is None:
                     s = track.project(np.column_stack([tx, ty]))
                 else:  # a successor's torso moves a few cm: project along the parent's tangent
                     s0, x0_, y0_, (ux, uy) = near
-                    s = np.clip(s0 + (tx - x0_) * ux + (ty - y0_) * uy, 0.0, track.length)
+                    s = np.minimum(
+                        np.maximum(s0 + (tx - x0_) * ux + (ty - y0_) * uy, 0.0), track.length
+                    )
                 rem = track.length - s
                 return w_h * np.sqrt(c.h_wx * rem**2 + c.h_wyaw * dyaw**2)
-            return w_h * np.sqrt(c.h_wx * (tx - gx) ** 2 + c.h_wy * (ty - gy) ** 2 + c.h_wyaw * dyaw**2)
+            return w_h * np.sqrt(
+                c.h_wx * (tx - gx) ** 2 + c.h_wy * (ty - gy) ** 2 + c.h_wyaw * dyaw**2
+            )
 
         # initial footholds: the scatter points nearest the base-state feet at the start pose
         start_feet = base_state_feet(base, np.asarray(start, dtype=np.float64))
@@ -234,7 +258,8 @@ class AStarStepPlanner(StepPlanner):
             bad = int(np.argmax(dist)) + 1
             raise fail(
                 f"no foothold within max_start_snap_m={c.max_start_snap_m} m of limb {bad}'s "
-                f"start position {np.round(start_feet[bad - 1], 3).tolist()} (nearest {dist[bad - 1]:.3f} m)"
+                f"start position {np.round(start_feet[bad - 1], 3).tolist()} "
+                f"(nearest {dist[bad - 1]:.3f} m)"
             )
         pos_of = {leg: m for m, leg in enumerate(order)}
         # sign with which each foot enters v = (FL - BL) + (FR - BR) (the torso yaw's vector)
@@ -268,9 +293,16 @@ class AStarStepPlanner(StepPlanner):
             if (not c.full_cycle_goal or m == 0) and goal_err(tx, ty, tyaw) < c.goal_threshold:
                 return self._result(nid, keys, parent, g_of, xy, scatter.xyz, expansions, t0)
             if expansions >= c.max_expansions:
-                raise fail(f"step search spent max_expansions={c.max_expansions} without reaching the goal", expansions)
+                raise fail(
+                    f"step search spent max_expansions={c.max_expansions} "
+                    "without reaching the goal",
+                    expansions,
+                )
             if time.perf_counter() - t0 > c.max_time_s:
-                raise fail(f"step search spent max_time_s={c.max_time_s} s without reaching the goal", expansions)
+                raise fail(
+                    f"step search spent max_time_s={c.max_time_s} s without reaching the goal",
+                    expansions,
+                )
             expansions += 1
 
             # desired foothold (Algorithm 6): base-state foot with the torso shifted along the path
@@ -293,7 +325,7 @@ class AStarStepPlanner(StepPlanner):
                 continue
             cxy = xy[cand]
             ok = move_is_valid(feet, leg, cxy, pair)
-            if not ok.any():
+            if not ok.any():  # (array methods, not np.any: the inner loop pays for every wrapper)
                 continue
             cand, cxy = cand[ok], cxy[ok]
             next_leg = order[(m + 1) % 4]
@@ -310,7 +342,9 @@ class AStarStepPlanner(StepPlanner):
                     new_feet = np.repeat(feet[None], len(cand), axis=0)
                     new_feet[:, li] = cxy
                     margin = stance_margin(new_feet, next_leg, "torso")
-                step_cost = step_cost + c.w_stability * np.maximum(0.0, c.stability_target_m - margin)
+                step_cost = step_cost + c.w_stability * np.maximum(
+                    0.0, c.stability_target_m - margin
+                )
             # the estimated torso after the move, from the sums above (one foot changed)
             sg = yaw_sign[li]
             ntx = 0.25 * (sx - fx + cxy[:, 0])
@@ -321,7 +355,9 @@ class AStarStepPlanner(StepPlanner):
             f_new = g_new + h_new
             base_key = list(key)
             base_key[4] = next_leg
-            for ci, gi, hi, fi in zip(cand.tolist(), g_new.tolist(), h_new.tolist(), f_new.tolist(), strict=True):
+            for ci, gi, hi, fi in zip(
+                cand.tolist(), g_new.tolist(), h_new.tolist(), f_new.tolist(), strict=True
+            ):
                 base_key[li] = ci
                 k2 = tuple(base_key)
                 if k2 in closed or gi >= best_g.get(k2, math.inf):
@@ -331,11 +367,16 @@ class AStarStepPlanner(StepPlanner):
                 parent.append(nid)
                 g_of.append(gi)
                 heapq.heappush(heap, (fi, hi, len(keys) - 1))
-        raise fail(f"step search ran out of states after {expansions} expansions: the goal cannot be reached", expansions)
+        raise fail(
+            f"step search ran out of states after {expansions} expansions: "
+            "the goal cannot be reached",
+            expansions,
+        )
 
     def _expected_step_cost(self, scatter, track: PathTrack) -> float:
-        """What a step typically pays: w_c times the median foothold cost within 1 m of the body path,
-        plus the parabola's mean over a foothold grid's rounding error (granularity^2 / 12 per axis)."""
+        """What a step typically pays: w_c times the median foothold cost within 1 m of the
+        body path, plus the parabola's mean over the foothold grid's rounding error
+        (granularity^2 / 12 per axis)."""
         near = scatter.tree.query_ball_point(track.xy, 1.0)
         idx = np.unique(np.concatenate([np.asarray(n, dtype=np.int64) for n in near]))
         median_c = float(np.median(scatter.cost[idx])) if len(idx) else 0.0
@@ -355,7 +396,11 @@ class AStarStepPlanner(StepPlanner):
         stances = xyz[indices]  # (s + 1, 4, 3)
         # the margin of each stance the robot swings a limb from (the final stance swings none)
         stand = xy[indices[:-1]]
-        margin = stance_margin(stand, legs, self.cfg.stability_point) if len(legs) else np.array([np.nan])
+        margin = (
+            stance_margin(stand, legs, self.cfg.stability_point)
+            if len(legs)
+            else np.array([np.nan])
+        )
         return FootstepPlan(
             initial=stances[0],
             legs=legs,

@@ -22,30 +22,42 @@ class PathTrack:
     def __init__(self, poses: np.ndarray, spacing: float = 0.01) -> None:
         p = np.asarray(poses, dtype=np.float64)
         if p.ndim != 2 or p.shape[1] != 3 or len(p) == 0 or not np.all(np.isfinite(p)):
-            raise InputError(f"body path poses must be a non-empty finite (n, 3) array, got shape {p.shape}")
+            raise InputError(
+                f"body path poses must be a non-empty finite (n, 3) array, got shape {p.shape}"
+            )
         yaw = np.unwrap(p[:, 2])
         step = np.linalg.norm(np.diff(p[:, :2], axis=0), axis=1)
         # of repeated points (turns on the spot) keep the last, with the yaw the turn reaches
         keep = np.concatenate([step > 1e-9, [True]])
         self.xy = p[keep, :2]
         self.yaw = yaw[keep]
-        self.s = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(self.xy, axis=0), axis=1))])
+        self.s = np.concatenate(
+            [[0.0], np.cumsum(np.linalg.norm(np.diff(self.xy, axis=0), axis=1))]
+        )
         self.length = float(self.s[-1])
         n = max(int(np.ceil(self.length / spacing)), 1) + 1
         self._dense_s = np.linspace(0.0, self.length, n)
         dense = np.column_stack(
-            [np.interp(self._dense_s, self.s, self.xy[:, 0]), np.interp(self._dense_s, self.s, self.xy[:, 1])]
+            [
+                np.interp(self._dense_s, self.s, self.xy[:, 0]),
+                np.interp(self._dense_s, self.s, self.xy[:, 1]),
+            ]
         )
         self._tree = cKDTree(dense)
+        self._dense_x, self._dense_y = dense[:, 0].copy(), dense[:, 1].copy()
         # plain lists for the scalar pose_at, which the step planner calls once per expansion
         self._s_list = self.s.tolist()
         self._pose_list = np.column_stack([self.xy, self.yaw]).tolist()
 
     def project(self, xy: np.ndarray) -> np.ndarray | float:
-        """Arc length of the path point closest to ``xy`` (``(2,)`` -> float, ``(n, 2)`` -> ``(n,)``)."""
+        """Arc length of the path point closest to ``xy`` (``(2,)`` or ``(n, 2)``)."""
+        if (
+            len(xy) == 2 and np.ndim(xy[0]) == 0
+        ):  # one point: a plain scan beats the tree's call overhead
+            d = (self._dense_x - xy[0]) ** 2 + (self._dense_y - xy[1]) ** 2
+            return float(self._dense_s[d.argmin()])
         _, k = self._tree.query(xy)
-        s = self._dense_s[k]
-        return float(s) if np.ndim(s) == 0 else s
+        return self._dense_s[k]
 
     def tangent_at(self, s: float) -> tuple[float, float]:
         """Unit direction of travel at arc length ``s`` (of the segment holding it)."""

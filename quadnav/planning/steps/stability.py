@@ -49,8 +49,10 @@ def support_margin(
     return triangle_margin(point, tri)
 
 
-def centroid_margin_moved(feet_xy: np.ndarray, leg: int, swing_leg: int, cand_xy: np.ndarray) -> np.ndarray:
-    """Support margin at the support triangle's centroid, for limb ``leg`` moved to each of ``cand_xy``.
+def centroid_margin_moved(
+    feet_xy: np.ndarray, leg: int, swing_leg: int, cand_xy: np.ndarray
+) -> np.ndarray:
+    """Margin at the support triangle's centroid, for limb ``leg`` moved to each of ``cand_xy``.
 
     The triangle is the feet other than ``swing_leg`` (which differs from ``leg``); the
     centroid's distance to edge k is a third of that edge's altitude, so the margin is
@@ -64,6 +66,8 @@ def centroid_margin_moved(feet_xy: np.ndarray, leg: int, swing_leg: int, cand_xy
     ac = c - a
     area2 = np.abs(ab[0] * ac[:, 1] - ab[1] * ac[:, 0])
     bc = c - b
-    longest = np.maximum(np.hypot(ab[0], ab[1]), np.maximum(np.hypot(ac[:, 0], ac[:, 1]), np.hypot(bc[:, 0], bc[:, 1])))
-    with np.errstate(divide="ignore", invalid="ignore"):
-        return np.where(longest > 0, area2 / (3.0 * longest), 0.0)
+    longest = np.maximum(
+        np.hypot(ab[0], ab[1]),
+        np.maximum(np.hypot(ac[:, 0], ac[:, 1]), np.hypot(bc[:, 0], bc[:, 1])),
+    )
+    return area2 / (3.0 * np.maximum(longest, 1e-12))  # coincident feet: area 0, margin 0

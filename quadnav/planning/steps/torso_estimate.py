@@ -30,7 +30,7 @@ def estimate_torso(feet_xy: np.ndarray) -> np.ndarray:
 
 
 def base_state_feet(base_state: np.ndarray, poses: np.ndarray) -> np.ndarray:
-    """World (x, y) of the base-state feet for torso poses ``(..., 3)`` (x, y, yaw): ``(..., 4, 2)``."""
+    """World (x, y) ``(..., 4, 2)`` of the base-state feet for torso poses ``(..., 3)``."""
     p = np.asarray(poses, dtype=np.float64)
     b = np.asarray(base_state, dtype=np.float64)  # (4, 2) in the torso frame
     c, s = np.cos(p[..., 2])[..., None], np.sin(p[..., 2])[..., None]

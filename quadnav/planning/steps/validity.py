@@ -53,15 +53,18 @@ def pair_distances(feet_xy: np.ndarray) -> np.ndarray:
 
 
 def signed_area(feet_xy: np.ndarray) -> np.ndarray:
-    """Shoelace area of FL, FR, BR, BL (negative = clockwise seen from above, the base state's order)."""
+    """Shoelace area of FL, FR, BR, BL (negative: clockwise seen from above, as the base state)."""
     f = np.asarray(feet_xy, dtype=np.float64)[..., :2]
     x, y = f[..., 0], f[..., 1]
     # shoelace via the diagonals: 2A = (FL - BR) x (FR - BL)
-    return 0.5 * ((x[..., 0] - x[..., 2]) * (y[..., 1] - y[..., 3]) - (y[..., 0] - y[..., 2]) * (x[..., 1] - x[..., 3]))
+    return 0.5 * (
+        (x[..., 0] - x[..., 2]) * (y[..., 1] - y[..., 3])
+        - (y[..., 0] - y[..., 2]) * (x[..., 1] - x[..., 3])
+    )
 
 
 def invalid_reasons(feet_xy: np.ndarray, pair_distance: np.ndarray) -> dict[str, np.ndarray]:
-    """Each validity rule's failures, ``(...)`` booleans keyed ``crossed``, ``mirrored``, ``distance``."""
+    """Each rule's failures: ``(...)`` booleans keyed ``crossed``, ``mirrored``, ``distance``."""
     f = np.asarray(feet_xy, dtype=np.float64)[..., :2]
     (a, b), (c, d) = _LEFT_RIGHT
     crossed = segments_cross(f[..., a, :], f[..., b, :], f[..., c, :], f[..., d, :])
@@ -76,13 +79,12 @@ def invalid_reasons(feet_xy: np.ndarray, pair_distance: np.ndarray) -> dict[str,
 
 
 def kinematically_valid(feet_xy: np.ndarray, pair_distance: np.ndarray) -> np.ndarray:
-    """State-Is-Kinematically-Valid for stances ``(..., 4, 2)`` (or ``(..., 4, 3)``): ``(...)`` booleans.
+    """State-Is-Kinematically-Valid for stances ``(..., 4, 2|3)``: ``(...)`` booleans.
 
     ``pair_distance`` is ``Reach.pair_distance``, ``(4, 4, 2)`` of (min, max) metres.
     """
     reasons = invalid_reasons(feet_xy, pair_distance)
     return ~(reasons["crossed"] | reasons["mirrored"] | reasons["distance"])
-
 
 
 # partners of each limb index: across the left-right segment and along the front-back one
@@ -96,8 +98,10 @@ def _side(ax: float, ay: float, bx: float, by: float) -> tuple[float, float, flo
     return -ey, ex, ey * ax - ex * ay
 
 
-def move_is_valid(feet_xy: np.ndarray, leg: int, cand_xy: np.ndarray, pair_distance: np.ndarray) -> np.ndarray:
-    """``kinematically_valid`` of stance ``feet_xy`` ``(4, 2)`` with limb ``leg`` moved to each of ``cand_xy`` ``(n, 2)``.
+def move_is_valid(
+    feet_xy: np.ndarray, leg: int, cand_xy: np.ndarray, pair_distance: np.ndarray
+) -> np.ndarray:
+    """``kinematically_valid`` of ``feet_xy`` ``(4, 2)``, limb ``leg`` moved to each ``cand_xy``.
 
     Assumes the three feet that stay are valid among themselves (as in any searched
     state) and then gives the same answer as building the ``n`` stances and calling
@@ -132,8 +136,9 @@ def move_is_valid(feet_xy: np.ndarray, leg: int, cand_xy: np.ndarray, pair_dista
     m = np.array(cols)  # (10, 3)
     v = c @ m[:, :2].T + m[:, 2]
     rng = np.asarray(pair_distance, dtype=np.float64)[i, others]
-    d2 = v[:, 7:] + np.einsum("ij,ij->i", c, c)[:, None]
-    ok = np.all((d2 >= rng[:, 0] ** 2) & (d2 <= rng[:, 1] ** 2), axis=1)
+    cx, cy = c[:, 0], c[:, 1]
+    d2 = v[:, 7:] + (cx * cx + cy * cy)[:, None]
+    ok = ((d2 >= rng[:, 0] ** 2) & (d2 <= rng[:, 1] ** 2)).all(axis=1)
     for t, first in ((0, d1[0]), (3, d1[1])):  # segments meet when both straddle each other
         ok &= ~((first * v[:, t] <= 0) & (v[:, t + 1] * v[:, t + 2] <= 0))
     ok &= v[:, 6] < 0

@@ -95,6 +95,10 @@ def test_admissible_heuristic_gives_the_dijkstra_cost():
     dijkstra = AStarBodyPlanner(w_h=0.0, heuristic="report", **kw).plan(
         maps, region, BASE, start, goal
     )
+    same = AStarBodyPlanner(w_h=0.0, heuristic="terrain", **kw).plan(
+        maps, region, BASE, start, goal
+    )
+    assert same.cost == dijkstra.cost and same.expansions == dijkstra.expansions
     for heuristic in ("report", "terrain"):
         astar = AStarBodyPlanner(heuristic=heuristic, **kw).plan(maps, region, BASE, start, goal)
         assert astar.cost == pytest.approx(dijkstra.cost, rel=1e-9)

@@ -19,10 +19,21 @@ BASE = ((0.67, 0.61), (0.67, -0.61), (-0.67, -0.61), (-0.67, 0.61))
 
 def make_robot() -> RobotSpec:
     limbs = tuple(
-        LimbSpec(number=n, joints=tuple(f"limb{n}_j{k}" for k in range(7)), foot_link=f"limb{n}_foot", base_state=BASE[n - 1])
+        LimbSpec(
+            number=n,
+            joints=tuple(f"limb{n}_j{k}" for k in range(7)),
+            foot_link=f"limb{n}_foot",
+            base_state=BASE[n - 1],
+        )
         for n in (1, 2, 3, 4)
     )
-    return RobotSpec(name="robosimian_test", urdf=Path("robosimian.urdf"), limbs=limbs, foot_radius=0.1, nominal_height=0.6)
+    return RobotSpec(
+        name="robosimian_test",
+        urdf=Path("robosimian.urdf"),
+        limbs=limbs,
+        foot_radius=0.1,
+        nominal_height=0.6,
+    )
 
 
 def make_reach(foot_radius: float = 0.3) -> Reach:
@@ -37,13 +48,19 @@ def make_reach(foot_radius: float = 0.3) -> Reach:
     }
     for (i, j), r in ranges.items():
         pair[i, j] = pair[j, i] = r
-    return Reach(pair_distance=pair, foot_radius=np.full(4, foot_radius), range_radius=np.full(4, 0.25))
+    return Reach(
+        pair_distance=pair, foot_radius=np.full(4, foot_radius), range_radius=np.full(4, 0.25)
+    )
 
 
 def flat_maps(
-    region=(-1.5, -1.5, 5.5, 1.5), resolution: float = 0.05, granularity: float = 0.1, obstacle=None, max_cost=0.9
+    region=(-1.5, -1.5, 5.5, 1.5),
+    resolution: float = 0.05,
+    granularity: float = 0.1,
+    obstacle=None,
+    max_cost=0.9,
 ) -> TerrainMaps:
-    """A flat height map (z = 0, cost 0); ``obstacle`` = (xmin, ymin, xmax, ymax) of a 0.5 m box of cost 1."""
+    """Flat terrain (z = 0, cost 0); ``obstacle`` (xmin, ymin, xmax, ymax): a 0.5 m box, cost 1."""
     height = GridMap.from_region(region, resolution, fill=0.0, name="height")
     cost = GridMap.from_region(region, resolution, fill=0.0, name="cost")
     if obstacle is not None:

@@ -23,7 +23,9 @@ def all_stances(plan) -> np.ndarray:
 
 def step_lengths(plan) -> np.ndarray:
     before = all_stances(plan)[:-1]
-    return np.linalg.norm(plan.targets[:, :2] - before[np.arange(plan.n_steps), plan.legs - 1, :2], axis=1)
+    return np.linalg.norm(
+        plan.targets[:, :2] - before[np.arange(plan.n_steps), plan.legs - 1, :2], axis=1
+    )
 
 
 @pytest.fixture(scope="module")
@@ -35,7 +37,9 @@ def flat():
 def flat_plan(flat):
     from conftest import make_reach, make_robot
 
-    return AStarStepPlanner().plan(flat, straight_path(), make_robot(), make_reach(), (0.0, 0.0, 0.0), (4.0, 0.0, 0.0))
+    return AStarStepPlanner().plan(
+        flat, straight_path(), make_robot(), make_reach(), (0.0, 0.0, 0.0), (4.0, 0.0, 0.0)
+    )
 
 
 def test_flat_reaches_the_goal_standing_square(flat_plan):
@@ -44,7 +48,9 @@ def test_flat_reaches_the_goal_standing_square(flat_plan):
     # a whole number of cycles, ending on the goal's base-state feet (to the foothold grid)
     assert flat_plan.n_steps % 4 == 0
     np.testing.assert_allclose(
-        flat_plan.stances[-1, :, :2], base_state_feet(np.array(BASE), np.array([4.0, 0.0, 0.0])), atol=0.5 * GRANULARITY + 1e-9
+        flat_plan.stances[-1, :, :2],
+        base_state_feet(np.array(BASE), np.array([4.0, 0.0, 0.0])),
+        atol=0.5 * GRANULARITY + 1e-9,
     )
 
 
@@ -86,7 +92,9 @@ def test_flat_reports_search_metrics_and_margin(flat_plan):
 
 def test_report_shift_settles_at_eight_fifths_dl(flat, robot, reach):
     # without the phase correction each foot aims dL ahead of the *mean* of the feet
-    plan = AStarStepPlanner(phase_correction=False).plan(flat, straight_path(), robot, reach, (0, 0, 0), (4, 0, 0))
+    plan = AStarStepPlanner(phase_correction=False).plan(
+        flat, straight_path(), robot, reach, (0, 0, 0), (4, 0, 0)
+    )
     assert np.median(step_lengths(plan)) == pytest.approx(8 / 5 * DL, abs=GRANULARITY / 2)
 
 
@@ -104,19 +112,23 @@ def test_no_foothold_above_the_cost_threshold(robot, reach):
 
 
 def box_beside_costly_ground() -> TerrainMaps:
-    """A 0.5 m box with a cheap top just left of the left feet's line, and costly ground on the line."""
+    """A 0.5 m box with a cheap top just left of the left feet's line; costly ground on the line."""
     maps = flat_maps()
     gx, gy = maps.height.mesh_xy()
     along = (gx >= 1.5) & (gx <= 2.3)
     maps.height.data[along & (gy >= 0.75) & (gy <= 1.1)] = 0.5
     maps.cost.data[along & (gy >= 0.45) & (gy < 0.75)] = 0.9
-    return TerrainMaps(maps.height, maps.gradient, maps.cost, build_scatter(maps.height, maps.cost, 0.1, 0.9))
+    return TerrainMaps(
+        maps.height, maps.gradient, maps.cost, build_scatter(maps.height, maps.cost, 0.1, 0.9)
+    )
 
 
 def test_a_foothold_out_of_a_legs_vertical_reach_is_rejected(robot, reach):
-    # the cost map alone would put the left feet on the box top (cheap) rather than the costly ground
+    # the cost map alone would put the left feet on the cheap box top, not the costly ground
     maps = box_beside_costly_ground()
-    anywhere = AStarStepPlanner(max_height_diff_m=10.0).plan(maps, straight_path(), robot, reach, (0, 0, 0), (4, 0, 0))
+    anywhere = AStarStepPlanner(max_height_diff_m=10.0).plan(
+        maps, straight_path(), robot, reach, (0, 0, 0), (4, 0, 0)
+    )
     assert np.any(all_stances(anywhere)[..., 2] > 0.4)
     plan = AStarStepPlanner().plan(maps, straight_path(), robot, reach, (0, 0, 0), (4, 0, 0))
     assert np.all(all_stances(plan)[..., 2] < 0.3)
@@ -137,7 +149,9 @@ def test_unreachable_goal_ends_with_no_step_plan_inside_the_budget(robot, reach)
 def test_the_wall_clock_budget_ends_the_search(robot, reach):
     maps = flat_maps(obstacle=(1.5, -1.5, 3.0, 1.5))
     with pytest.raises(StageFailure, match="max_time_s=0.05"):
-        AStarStepPlanner(max_time_s=0.05).plan(maps, straight_path(), robot, reach, (0, 0, 0), (4, 0, 0))
+        AStarStepPlanner(max_time_s=0.05).plan(
+            maps, straight_path(), robot, reach, (0, 0, 0), (4, 0, 0)
+        )
 
 
 def test_a_start_off_the_footholds_fails_clearly(robot, reach):
@@ -149,12 +163,18 @@ def test_a_start_off_the_footholds_fails_clearly(robot, reach):
 def test_turning_path_is_followed(flat, robot, reach):
     # a quarter arc of radius 2 m: the estimated torso ends at the goal heading
     theta = np.linspace(0.0, np.pi / 2, 60)
-    poses = np.column_stack([2.0 * np.sin(theta), 2.0 - 2.0 * np.cos(theta), theta]) + (1.0, -1.0, 0.0)
+    poses = np.column_stack([2.0 * np.sin(theta), 2.0 - 2.0 * np.cos(theta), theta]) + (
+        1.0,
+        -1.0,
+        0.0,
+    )
     from quadnav.planning.body.base import BodyPath
 
     maps = flat_maps(region=(-1.5, -2.5, 5.5, 3.5))
     goal = tuple(poses[-1])
-    plan = AStarStepPlanner().plan(maps, BodyPath(poses, 0.0, 0, 0.0), robot, reach, tuple(poses[0]), goal)
+    plan = AStarStepPlanner().plan(
+        maps, BodyPath(poses, 0.0, 0, 0.0), robot, reach, tuple(poses[0]), goal
+    )
     final = estimate_torso(plan.stances[-1])
     assert np.hypot(final[0] - goal[0], final[1] - goal[1]) < 0.1
     assert abs(final[2] - goal[2]) < 0.1

@@ -1,4 +1,4 @@
-"""Known answers for the step planner's geometry: torso estimate, validity, support margin, path track."""
+"""Known answers for the step planner's geometry: torso, validity, support margin, path."""
 
 from __future__ import annotations
 
@@ -80,7 +80,9 @@ def test_triangle_margin_known_answers():
     tri = np.array([[0.0, 0.0], [4.0, 0.0], [0.0, 3.0]])
     assert triangle_margin(np.array([1.0, 1.0]), tri) == pytest.approx(1.0)  # incentre, inradius 1
     assert triangle_margin(np.array([1.0, -0.5]), tri) == pytest.approx(-0.5)
-    assert triangle_margin(np.array([1.0, 1.0]), tri[::-1]) == pytest.approx(1.0)  # either orientation
+    assert triangle_margin(np.array([1.0, 1.0]), tri[::-1]) == pytest.approx(
+        1.0
+    )  # either orientation
 
 
 def test_square_stance_margin_is_zero_at_the_centre_and_positive_at_the_support_centroid():

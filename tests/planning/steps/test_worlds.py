@@ -1,4 +1,4 @@
-"""The step planner on the report's three built-in worlds, through the config and the pipeline stages."""
+"""The step planner on the report's three built-in worlds, through the config and the stages."""
 
 from __future__ import annotations
 
@@ -25,7 +25,9 @@ from quadnav.world.world import WorldGenerator
 def _compose(*overrides: str):
     try:
         return compose(list(overrides))
-    except MissingConfigException as exc:  # a config group another stage's author has not written yet
+    except (
+        MissingConfigException
+    ) as exc:  # a config group another stage's author has not written yet
         pytest.skip(f"config incomplete: {exc}".splitlines()[0])
     finally:
         GlobalHydra.instance().clear()
@@ -39,12 +41,20 @@ class Inputs:
         self.cfg = cfg
         self.world = build(cfg.world, WorldGenerator, "world").build()
         self.robot = build(cfg.robot, RobotModel, "robot")
-        height = build(cfg.heightmap, HeightMapper, "heightmap").build(self.world, np.random.default_rng(0))
+        height = build(cfg.heightmap, HeightMapper, "heightmap").build(
+            self.world, np.random.default_rng(0)
+        )
         gradient = gradient_map(height)
         cost = build(cfg.costmap, CostModel, "costmap").build(height, gradient)
         self.maps = TerrainMaps(height, gradient, cost, build_scatter(height, cost, **cfg.scatter))
         body = build(cfg.planner.body, BodyPlanner, "planner/body")
-        self.path = body.plan(self.maps, self.world.region, self.robot.spec.base_state, self.world.start, self.world.goal)
+        self.path = body.plan(
+            self.maps,
+            self.world.region,
+            self.robot.spec.base_state,
+            self.world.start,
+            self.world.goal,
+        )
         self.planner = build(cfg.planner.steps, StepPlanner, "planner/steps")
 
     def plan(self, planner: StepPlanner | None = None, goal=None):
@@ -54,18 +64,24 @@ class Inputs:
         )
 
 
-@pytest.fixture(scope="module", params=["flat", "obstacle", "fractal"])
-def world_plan(request):
-    inputs = Inputs(request.param)
-    return request.param, inputs, inputs.plan()
+_CACHE: dict[str, tuple[Inputs, object]] = {}
+
+
+def world_plan(name: str):
+    """(inputs, plan) of a built-in world, made once per test session."""
+    if name not in _CACHE:
+        inputs = Inputs(name)
+        _CACHE[name] = (inputs, inputs.plan())
+    return _CACHE[name]
 
 
 def stances_of(plan) -> np.ndarray:
     return np.vstack([plan.initial[None], plan.stances])
 
 
-def test_every_world_reaches_its_goal_with_valid_states(world_plan):
-    name, inputs, plan = world_plan
+@pytest.mark.parametrize("name", ["flat", "obstacle", "fractal"])
+def test_every_world_reaches_its_goal_with_valid_states(name):
+    inputs, plan = world_plan(name)
     gx, gy, gyaw = inputs.world.goal
     final = estimate_torso(plan.stances[-1])
     assert np.hypot(final[0] - gx, final[1] - gy) < 0.1, name
@@ -78,22 +94,22 @@ def test_every_world_reaches_its_goal_with_valid_states(world_plan):
     assert plan.min_stability_margin_m > 0.1
 
 
-def test_flat_world_steps_are_about_dl(world_plan):
-    name, inputs, plan = world_plan
-    if name != "flat":
-        pytest.skip("flat world only")
+def test_flat_world_steps_are_about_dl():
+    inputs, plan = world_plan("flat")
     before = stances_of(plan)[:-1]
-    lengths = np.linalg.norm(plan.targets[:, :2] - before[np.arange(plan.n_steps), plan.legs - 1, :2], axis=1)
+    lengths = np.linalg.norm(
+        plan.targets[:, :2] - before[np.arange(plan.n_steps), plan.legs - 1, :2], axis=1
+    )
     dl = inputs.cfg.planner.steps.dl
     assert np.all(np.abs(lengths - dl) <= inputs.cfg.scatter.granularity), lengths
 
 
-def test_obstacle_world_puts_no_foot_on_an_obstacle(world_plan):
-    name, inputs, plan = world_plan
-    if name != "obstacle":
-        pytest.skip("obstacle world only")
+def test_obstacle_world_puts_no_foot_on_an_obstacle():
+    inputs, plan = world_plan("obstacle")
     xy = stances_of(plan)[..., :2].reshape(-1, 2)
-    tall = {k: m for k, m in inputs.world.obstacles.items() if m.bounds[1, 2] > 0.3}  # the low platform is walkable
+    tall = {
+        k: m for k, m in inputs.world.obstacles.items() if m.bounds[1, 2] > 0.3
+    }  # the low platform is walkable
     assert tall
     for box_name, mesh in tall.items():
         (x0, y0, _), (x1, y1, _) = mesh.bounds
@@ -101,12 +117,12 @@ def test_obstacle_world_puts_no_foot_on_an_obstacle(world_plan):
         assert not inside.any(), box_name
 
 
-def test_a_goal_off_the_path_ends_with_no_step_plan_inside_the_budget(world_plan):
-    name, inputs, _ = world_plan
-    if name != "obstacle":
-        pytest.skip("one world is enough")
+def test_a_goal_off_the_path_ends_with_no_step_plan_inside_the_budget():
+    inputs, _ = world_plan("obstacle")
     # the goal on top of box_a: the path ends beside it, the torso can never get there
-    planner = build({**inputs.cfg.planner.steps, "max_expansions": 1000}, StepPlanner, "planner/steps")
+    planner = build(
+        {**inputs.cfg.planner.steps, "max_expansions": 1000}, StepPlanner, "planner/steps"
+    )
     with pytest.raises(StageFailure) as info:
         inputs.plan(planner, goal=(4.0, 2.6, 0.0))
     assert info.value.status == "no_step_plan"
@@ -119,5 +135,14 @@ def test_pipeline_writes_the_step_metrics(tmp_path):
 
     row = pipeline.run(cfg, tmp_path / "run")
     assert row["status"] == "ok", row["message"]
-    assert row["n_steps"] > 0 and row["step_expansions"] >= row["n_steps"] and row["step_search_s"] > 0
+    assert (
+        row["n_steps"] > 0 and row["step_expansions"] >= row["n_steps"] and row["step_search_s"] > 0
+    )
     assert (tmp_path / "run" / "plan.pkl").exists()
+
+
+@pytest.mark.parametrize("name", ["obstacle", "fractal"])
+def test_the_stability_term_widens_the_support(name):
+    inputs, plan = world_plan(name)
+    report = build({**inputs.cfg.planner.steps, "w_stability": 0.0}, StepPlanner, "planner/steps")
+    assert plan.min_stability_margin_m >= inputs.plan(report).min_stability_margin_m

@@ -1,0 +1,105 @@
+"""Robot layer timings: IK solves per second and collision checks per second per backend.
+
+    PYTHONPATH=. python benchmarks/bench_robot.py [--robot robosimian] [--n 300]
+
+IK: (a) "cold" solves of random reachable stances (feet within 0.15 m of the base state,
+torso jiggled) seeded from the nominal posture; (b) "tracking" solves, seeded with the
+previous tick's answer, as the gait calls it. Collision: a full self + environment
+check of the same stances on flat ground with one obstacle, every backend.
+Targets (issue 3): full 4-foot IK < 1 ms on average; full check < 1 ms (fastest backend).
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import time
+
+import numpy as np
+import trimesh
+
+from quadnav.collision.fcl_backend import FclChecker
+from quadnav.collision.pybullet_backend import PybulletChecker
+from quadnav.collision.trimesh_backend import TrimeshChecker
+from quadnav.robot.model import RobotModel
+from quadnav.robot.transforms import yaw_quat
+from quadnav.world.world import World
+
+
+def stances(model: RobotModel, n: int, rng: np.random.Generator):
+    out = []
+    for _ in range(n):
+        torso = model.nominal_torso(rng.uniform(-0.1, 0.1), rng.uniform(-0.1, 0.1), 0.0)
+        torso[2] += rng.uniform(-0.03, 0.03)
+        torso[3:] = yaw_quat(rng.uniform(-0.3, 0.3))
+        feet = model.foot_positions(model.nominal_torso(0, 0, 0), model.nominal_q())
+        feet[:, :2] += rng.uniform(-0.15, 0.15, (4, 2)) * float(np.max(np.abs(model.spec.base_state)))
+        out.append((torso, feet))
+    return out
+
+
+def bench_ik(model: RobotModel, cases) -> dict[str, float]:
+    t0 = time.perf_counter()
+    results = [model.ik(torso, feet) for torso, feet in cases]
+    cold = time.perf_counter() - t0
+    # tracking: the torso creeps 5 mm per tick, seeded with the previous answer
+    torso, feet = cases[0][0].copy(), cases[0][1]
+    q = model.ik(torso, feet).q
+    t0 = time.perf_counter()
+    iters = 0
+    for _ in range(len(cases)):
+        torso[0] += 0.005 * (1 if (_ // 20) % 2 == 0 else -1)
+        res = model.ik(torso, feet, seed=q)
+        q, iters = res.q, iters + res.iterations
+    track = time.perf_counter() - t0
+    return {
+        "cold_ms": 1e3 * cold / len(cases),
+        "cold_ok": float(np.mean([r.ok for r in results])),
+        "cold_iters": float(np.mean([r.iterations for r in results])),
+        "track_ms": 1e3 * track / len(cases),
+        "track_iters": iters / len(cases),
+    }
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--robot", default="robosimian")
+    parser.add_argument("--n", type=int, default=300)
+    parser.add_argument("--seed", type=int, default=0)
+    args = parser.parse_args()
+    rng = np.random.default_rng(args.seed)
+    model = RobotModel(args.robot)
+    print(f"robot={args.robot}  joints={len(model.joint_names)}  load average={os.getloadavg()[0]:.2f} on {os.cpu_count()} cpus")
+    cases = stances(model, args.n, rng)
+    ik = bench_ik(model, cases)
+    print(
+        f"IK cold (seed nominal): {ik['cold_ms']:.3f} ms/solve = {1e3 / ik['cold_ms']:.0f} solves/s, "
+        f"ok {100 * ik['cold_ok']:.0f}%, {ik['cold_iters']:.1f} iterations"
+    )
+    print(
+        f"IK tracking (seed previous): {ik['track_ms']:.3f} ms/solve = {1e3 / ik['track_ms']:.0f} solves/s, "
+        f"{ik['track_iters']:.1f} iterations"
+    )
+    ground = trimesh.creation.box(extents=(10.0, 10.0, 1.0))
+    ground.apply_translation((0, 0, -0.5))
+    block = trimesh.creation.box(extents=(0.3, 0.3, 0.3))
+    block.apply_translation((1.2, 0.0, 0.15))
+    world = World("bench", [ground], (-5, -5, 5, 5), (0, 0, 0), (1, 0, 0), {"block": block})
+    postures = [(torso, model.ik(torso, feet).q) for torso, feet in cases]
+    stance = np.array([True, True, False, True])
+    for cls in (FclChecker, PybulletChecker, TrimeshChecker):
+        checker = cls(model, world)
+        checker.check(*postures[0], stance)  # warm up
+        t0 = time.perf_counter()
+        hits = sum(bool(checker.check(torso, q, stance).env_links) for torso, q in postures)
+        dt = (time.perf_counter() - t0) / len(postures)
+        print(f"collision {cls.name:8s}: {1e3 * dt:.3f} ms/check = {1 / dt:.0f} checks/s  ({hits} with env contact)")
+        checker.close()
+    t0 = time.perf_counter()
+    for torso, q in postures:
+        model.link_matrices(torso, q)
+    print(f"FK of all links: {1e6 * (time.perf_counter() - t0) / len(postures):.0f} us")
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,29 @@
+"""The motion stage end to end: quadnav.pipeline.run on a short flat crawl."""
+
+from __future__ import annotations
+
+import json
+
+import pytest
+
+from quadnav import pipeline
+from quadnav.io import pickles
+
+
+@pytest.mark.slow
+def test_pipeline_runs_the_crawl_and_writes_its_metrics(cfg_factory, tmp_path):
+    cfg = cfg_factory("world=flat", "world.goal=[2.2,3.0,0.0]", "gait.cspace_planner=none")
+    row = pipeline.run(cfg, tmp_path / "run", skip_complete=False)
+    assert row["status"] == "ok", row.get("message")
+    assert row["ik_failures"] == 0
+    assert row["self_collision_s"] == 0.0
+    assert row["env_collision_s"] == 0.0
+    assert row["min_stability_margin_m"] > 0
+    assert row["goal_reached"] is True
+    assert row["motion_duration_s"] > 0 and row["control_loop_s"] > 0
+    saved = json.loads((tmp_path / "run" / "result.json").read_text())
+    assert saved["ik_failures"] == 0
+    plan = pickles.load(tmp_path / "run" / "plan.pkl")
+    motion = plan["motion"]
+    assert motion.n_ticks == row["n_ticks"]
+    assert motion.joint_names
