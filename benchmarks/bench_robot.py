@@ -33,30 +33,43 @@ def stances(model: RobotModel, n: int, rng: np.random.Generator):
         torso[2] += rng.uniform(-0.03, 0.03)
         torso[3:] = yaw_quat(rng.uniform(-0.3, 0.3))
         feet = model.foot_positions(model.nominal_torso(0, 0, 0), model.nominal_q())
-        feet[:, :2] += rng.uniform(-0.15, 0.15, (4, 2)) * float(np.max(np.abs(model.spec.base_state)))
+        feet[:, :2] += rng.uniform(-0.15, 0.15, (4, 2)) * float(
+            np.max(np.abs(model.spec.base_state))
+        )
         out.append((torso, feet))
     return out
 
 
+class Clock:
+    """Wall and CPU time of a block: on a shared machine the CPU time is the fair number."""
+
+    def __enter__(self):
+        self.wall, self.cpu = time.perf_counter(), time.process_time()
+        return self
+
+    def __exit__(self, *exc):
+        self.wall, self.cpu = time.perf_counter() - self.wall, time.process_time() - self.cpu
+
+
 def bench_ik(model: RobotModel, cases) -> dict[str, float]:
-    t0 = time.perf_counter()
-    results = [model.ik(torso, feet) for torso, feet in cases]
-    cold = time.perf_counter() - t0
+    with Clock() as cold:
+        results = [model.ik(torso, feet) for torso, feet in cases]
     # tracking: the torso creeps 5 mm per tick, seeded with the previous answer
     torso, feet = cases[0][0].copy(), cases[0][1]
     q = model.ik(torso, feet).q
-    t0 = time.perf_counter()
     iters = 0
-    for _ in range(len(cases)):
-        torso[0] += 0.005 * (1 if (_ // 20) % 2 == 0 else -1)
-        res = model.ik(torso, feet, seed=q)
-        q, iters = res.q, iters + res.iterations
-    track = time.perf_counter() - t0
+    with Clock() as track:
+        for k in range(len(cases)):
+            torso[0] += 0.005 * (1 if (k // 20) % 2 == 0 else -1)
+            res = model.ik(torso, feet, seed=q)
+            q, iters = res.q, iters + res.iterations
     return {
-        "cold_ms": 1e3 * cold / len(cases),
+        "cold_ms": 1e3 * cold.wall / len(cases),
+        "cold_cpu_ms": 1e3 * cold.cpu / len(cases),
+        "track_cpu_ms": 1e3 * track.cpu / len(cases),
         "cold_ok": float(np.mean([r.ok for r in results])),
         "cold_iters": float(np.mean([r.iterations for r in results])),
-        "track_ms": 1e3 * track / len(cases),
+        "track_ms": 1e3 * track.wall / len(cases),
         "track_iters": iters / len(cases),
     }
 
@@ -69,15 +82,22 @@ def main() -> None:
     args = parser.parse_args()
     rng = np.random.default_rng(args.seed)
     model = RobotModel(args.robot)
-    print(f"robot={args.robot}  joints={len(model.joint_names)}  load average={os.getloadavg()[0]:.2f} on {os.cpu_count()} cpus")
+    print(
+        f"robot={args.robot}  joints={len(model.joint_names)}  "
+        f"load average={os.getloadavg()[0]:.2f} on {os.cpu_count()} cpus"
+    )
     cases = stances(model, args.n, rng)
     ik = bench_ik(model, cases)
     print(
-        f"IK cold (seed nominal): {ik['cold_ms']:.3f} ms/solve = {1e3 / ik['cold_ms']:.0f} solves/s, "
+        f"IK cold (seed nominal): {ik['cold_ms']:.3f} ms/solve wall "
+        f"({ik['cold_cpu_ms']:.3f} cpu) = "
+        f"{1e3 / ik['cold_cpu_ms']:.0f} solves/s cpu, "
         f"ok {100 * ik['cold_ok']:.0f}%, {ik['cold_iters']:.1f} iterations"
     )
     print(
-        f"IK tracking (seed previous): {ik['track_ms']:.3f} ms/solve = {1e3 / ik['track_ms']:.0f} solves/s, "
+        f"IK tracking (seed previous): {ik['track_ms']:.3f} ms/solve wall "
+        f"({ik['track_cpu_ms']:.3f} cpu) = "
+        f"{1e3 / ik['track_cpu_ms']:.0f} solves/s cpu, "
         f"{ik['track_iters']:.1f} iterations"
     )
     ground = trimesh.creation.box(extents=(10.0, 10.0, 1.0))
@@ -90,15 +110,21 @@ def main() -> None:
     for cls in (FclChecker, PybulletChecker, TrimeshChecker):
         checker = cls(model, world)
         checker.check(*postures[0], stance)  # warm up
-        t0 = time.perf_counter()
-        hits = sum(bool(checker.check(torso, q, stance).env_links) for torso, q in postures)
-        dt = (time.perf_counter() - t0) / len(postures)
-        print(f"collision {cls.name:8s}: {1e3 * dt:.3f} ms/check = {1 / dt:.0f} checks/s  ({hits} with env contact)")
+        with Clock() as c:
+            hits = sum(bool(checker.check(torso, q, stance).env_links) for torso, q in postures)
+        wall, cpu = c.wall / len(postures), c.cpu / len(postures)
+        print(
+            f"collision {cls.name:8s}: {1e3 * wall:.3f} ms/check wall ({1e3 * cpu:.3f} cpu) = "
+            f"{1 / cpu:.0f} checks/s cpu  ({hits} with env contact)"
+        )
         checker.close()
-    t0 = time.perf_counter()
-    for torso, q in postures:
-        model.link_matrices(torso, q)
-    print(f"FK of all links: {1e6 * (time.perf_counter() - t0) / len(postures):.0f} us")
+    with Clock() as c:
+        for torso, q in postures:
+            model.link_matrices(torso, q)
+    print(
+        f"FK of all links: {1e6 * c.wall / len(postures):.0f} us wall "
+        f"({1e6 * c.cpu / len(postures):.0f} cpu)"
+    )
 
 
 if __name__ == "__main__":

@@ -23,13 +23,17 @@ def fcl_geometry(shape: Shape):
         return fcl.Sphere(shape.size[0])
     mesh = shape.mesh
     faces = np.column_stack([np.full(len(mesh.faces), 3), mesh.faces]).reshape(-1)
-    return fcl.Convex(np.asarray(mesh.vertices, dtype=np.float64), len(mesh.faces), faces.astype(np.int32))
+    return fcl.Convex(
+        np.asarray(mesh.vertices, dtype=np.float64), len(mesh.faces), faces.astype(np.int32)
+    )
 
 
 def fcl_mesh(mesh) -> fcl.BVHModel:
     model = fcl.BVHModel()
     model.beginModel(len(mesh.vertices), len(mesh.faces))
-    model.addSubModel(np.asarray(mesh.vertices, dtype=np.float64), np.asarray(mesh.faces, dtype=np.int32))
+    model.addSubModel(
+        np.asarray(mesh.vertices, dtype=np.float64), np.asarray(mesh.faces, dtype=np.int32)
+    )
     model.endModel()
     return model
 
@@ -39,12 +43,16 @@ class FclChecker(SceneChecker):
 
     def __init__(self, robot, world, **params) -> None:
         super().__init__(robot, world, **params)
-        self.objs = [fcl.CollisionObject(fcl_geometry(shape), fcl.Transform()) for _, shape in self.objects]
+        self.objs = [
+            fcl.CollisionObject(fcl_geometry(shape), fcl.Transform()) for _, shape in self.objects
+        ]
         self.world_objs = [fcl.CollisionObject(fcl_mesh(m), fcl.Transform()) for m in self.meshes]
         self._creq = fcl.CollisionRequest(num_max_contacts=8, enable_contact=True)
         self._dreq = fcl.DistanceRequest()
         self._preq = fcl.DistanceRequest(enable_nearest_points=True)
-        self._probe = fcl.CollisionObject(fcl.Sphere(1e-7), fcl.Transform())  # a point, for centre distances
+        self._probe = fcl.CollisionObject(
+            fcl.Sphere(1e-7), fcl.Transform()
+        )  # a point, for centre distances
 
     def _set_poses(self, idx: np.ndarray, poses: np.ndarray) -> None:
         for k, t in zip(idx, poses, strict=True):
@@ -76,13 +84,23 @@ class FclChecker(SceneChecker):
                     res = fcl.DistanceResult()
                     # mesh first: python-fcl reports b1 / nearest_points[0] for it (world frame,
                     # the world objects sit at the identity)
-                    dist = fcl.distance(w, self._probe, self._preq, res) + 1e-7  # + the probe's radius
-                    d = min(d, self.signed_by_normal(centre, dist, m, res.b1, np.asarray(res.nearest_points[0])))
+                    dist = (
+                        fcl.distance(w, self._probe, self._preq, res) + 1e-7
+                    )  # + the probe's radius
+                    d = min(
+                        d,
+                        self.signed_by_normal(
+                            centre, dist, m, res.b1, np.asarray(res.nearest_points[0])
+                        ),
+                    )
                 d -= self.obj_radius[k]
             elif any(self._depth(obj, self.world_objs[m]) > 0 for m in meshes[n]):
                 d = -1e-9
             else:
                 worlds = [self.world_objs[m] for m in meshes[n]]
-                d = min((fcl.distance(obj, w, self._dreq, fcl.DistanceResult()) for w in worlds), default=np.inf)
+                d = min(
+                    (fcl.distance(obj, w, self._dreq, fcl.DistanceResult()) for w in worlds),
+                    default=np.inf,
+                )
             out[n] = d if d <= self.horizon else np.inf
         return out

@@ -23,11 +23,15 @@ class PybulletChecker(SceneChecker):
         self.client = pb.connect(pb.DIRECT)
         cid = self.client
         self.bodies = [
-            pb.createMultiBody(baseMass=0, baseCollisionShapeIndex=self._shape(s), physicsClientId=cid)
+            pb.createMultiBody(
+                baseMass=0, baseCollisionShapeIndex=self._shape(s), physicsClientId=cid
+            )
             for _, s in self.objects
         ]
         probe = pb.createCollisionShape(pb.GEOM_SPHERE, radius=1e-6, physicsClientId=cid)
-        self.probe = pb.createMultiBody(baseMass=0, baseCollisionShapeIndex=probe, physicsClientId=cid)
+        self.probe = pb.createMultiBody(
+            baseMass=0, baseCollisionShapeIndex=probe, physicsClientId=cid
+        )
         self._centre: dict[int, np.ndarray] = {}
         self.world_bodies = []
         self.world_convex = []  # convex meshes (boxes, platforms) are solids; others surfaces
@@ -45,23 +49,33 @@ class PybulletChecker(SceneChecker):
                     flags=pb.GEOM_FORCE_CONCAVE_TRIMESH,
                     physicsClientId=cid,
                 )
-            self.world_bodies.append(pb.createMultiBody(baseMass=0, baseCollisionShapeIndex=shape, physicsClientId=cid))
+            self.world_bodies.append(
+                pb.createMultiBody(baseMass=0, baseCollisionShapeIndex=shape, physicsClientId=cid)
+            )
             self.world_convex.append(convex)
 
     def _shape(self, s: Shape) -> int:
         cid = self.client
         if s.kind == "box":
-            return pb.createCollisionShape(pb.GEOM_BOX, halfExtents=[v / 2 for v in s.size], physicsClientId=cid)
+            return pb.createCollisionShape(
+                pb.GEOM_BOX, halfExtents=[v / 2 for v in s.size], physicsClientId=cid
+            )
         if s.kind == "cylinder":
-            return pb.createCollisionShape(pb.GEOM_CYLINDER, radius=s.size[0], height=s.size[1], physicsClientId=cid)
+            return pb.createCollisionShape(
+                pb.GEOM_CYLINDER, radius=s.size[0], height=s.size[1], physicsClientId=cid
+            )
         if s.kind == "sphere":
             return pb.createCollisionShape(pb.GEOM_SPHERE, radius=s.size[0], physicsClientId=cid)
-        return pb.createCollisionShape(pb.GEOM_MESH, vertices=np.asarray(s.mesh.vertices).tolist(), physicsClientId=cid)
+        return pb.createCollisionShape(
+            pb.GEOM_MESH, vertices=np.asarray(s.mesh.vertices).tolist(), physicsClientId=cid
+        )
 
     def _set_poses(self, idx: np.ndarray, poses: np.ndarray) -> None:
         quats = matrix_to_quat(poses[:, :3, :3])
         for k, t, qu in zip(idx, poses, quats, strict=True):
-            pb.resetBasePositionAndOrientation(self.bodies[k], t[:3, 3], qu, physicsClientId=self.client)
+            pb.resetBasePositionAndOrientation(
+                self.bodies[k], t[:3, 3], qu, physicsClientId=self.client
+            )
             self._centre[int(k)] = t[:3, 3]
 
     def _closest(self, a: int, b: int, horizon: float) -> float:
@@ -81,10 +95,18 @@ class PybulletChecker(SceneChecker):
         cid = self.client
         for n, k in enumerate(idx):
             if not self.obj_sphere[k]:
-                out[n] = min((self._closest(self.bodies[k], self.world_bodies[m], self.horizon) for m in meshes[n]), default=np.inf)
+                out[n] = min(
+                    (
+                        self._closest(self.bodies[k], self.world_bodies[m], self.horizon)
+                        for m in meshes[n]
+                    ),
+                    default=np.inf,
+                )
                 continue
             centre, r = self._centre[int(k)], self.obj_radius[k]
-            pb.resetBasePositionAndOrientation(self.probe, centre, (0, 0, 0, 1), physicsClientId=cid)
+            pb.resetBasePositionAndOrientation(
+                self.probe, centre, (0, 0, 0, 1), physicsClientId=cid
+            )
             d = np.inf
             for m in meshes[n]:
                 w, convex = self.world_bodies[m], self.world_convex[m]
@@ -92,7 +114,9 @@ class PybulletChecker(SceneChecker):
                     d = min(d, self._closest(self.bodies[k], w, self.horizon))
                     continue
                 best, below = np.inf, False
-                for p in pb.getClosestPoints(self.probe, w, distance=self.horizon + r, physicsClientId=cid):
+                for p in pb.getClosestPoints(
+                    self.probe, w, distance=self.horizon + r, physicsClientId=cid
+                ):
                     if p[8] < best:
                         v = centre - np.asarray(p[6])
                         best, below = p[8], v[2] < -0.5 * float(np.linalg.norm(v))

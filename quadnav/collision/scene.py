@@ -59,8 +59,16 @@ class HeightBound:
     def max_over(self, xy: np.ndarray, radius: np.ndarray) -> np.ndarray:
         """Upper bound of the world's height over the squares ``xy ± radius`` (n,)."""
         ny, nx = self.grid.shape
-        lo = np.clip(np.floor((xy - radius[:, None] - self.origin) / self.cell).astype(int), 0, [nx - 1, ny - 1])
-        hi = np.clip(np.floor((xy + radius[:, None] - self.origin) / self.cell).astype(int), 0, [nx - 1, ny - 1])
+        lo = np.clip(
+            np.floor((xy - radius[:, None] - self.origin) / self.cell).astype(int),
+            0,
+            [nx - 1, ny - 1],
+        )
+        hi = np.clip(
+            np.floor((xy + radius[:, None] - self.origin) / self.cell).astype(int),
+            0,
+            [nx - 1, ny - 1],
+        )
         out = np.empty(len(xy))
         for k in range(len(xy)):  # few objects get here: the caller pre-filters by the global max
             out[k] = self.grid[lo[k, 1] : hi[k, 1] + 1, lo[k, 0] : hi[k, 0] + 1].max()
@@ -90,9 +98,13 @@ class SceneChecker(CollisionChecker):
     ) -> None:
         group = f"collision ({self.name})"
         if not stance_tolerance >= 0:
-            raise ConfigError(f"{group}: stance_tolerance={stance_tolerance}: must be >= 0 (metres)")
+            raise ConfigError(
+                f"{group}: stance_tolerance={stance_tolerance}: must be >= 0 (metres)"
+            )
         if not distance_horizon >= 0:
-            raise ConfigError(f"{group}: distance_horizon={distance_horizon}: must be >= 0 (metres)")
+            raise ConfigError(
+                f"{group}: distance_horizon={distance_horizon}: must be >= 0 (metres)"
+            )
         if not contact_margin >= 0:
             raise ConfigError(f"{group}: contact_margin={contact_margin}: must be >= 0 (metres)")
         if not height_cell > 0:
@@ -110,11 +122,15 @@ class SceneChecker(CollisionChecker):
         by_link: dict[int, list[int]] = {}
         for k, link in enumerate(self.obj_link):
             by_link.setdefault(int(link), []).append(k)
-        pairs = [(a, b) for i, j in robot.self_collision_pairs for a in by_link[i] for b in by_link[j]]
+        pairs = [
+            (a, b) for i, j in robot.self_collision_pairs for a in by_link[i] for b in by_link[j]
+        ]
         self.obj_pairs = np.array(pairs, dtype=int).reshape(-1, 2)
         self.meshes = world.meshes
         self.height = HeightBound(self.meshes, float(height_cell))
-        self.world_top = float(np.max([m.bounds[1, 2] for m in self.meshes])) if self.meshes else -np.inf
+        self.world_top = (
+            float(np.max([m.bounds[1, 2] for m in self.meshes])) if self.meshes else -np.inf
+        )
         self.mesh_bounds = np.array([m.bounds for m in self.meshes]).reshape(-1, 2, 3)
         self.obj_sphere = np.array([s.kind == "sphere" for _, s in self.objects])
         self.face_normals = [np.asarray(m.face_normals) for m in self.meshes]
@@ -137,7 +153,9 @@ class SceneChecker(CollisionChecker):
         +inf beyond ``self.horizon``. ``meshes[n]`` lists the world meshes (indices into
         ``self.meshes``) whose bounds come within the horizon of object ``idx[n]``."""
 
-    def signed_by_normal(self, centre: np.ndarray, distance: float, mesh_index: int, face: int, nearest: np.ndarray) -> float:
+    def signed_by_normal(
+        self, centre: np.ndarray, distance: float, mesh_index: int, face: int, nearest: np.ndarray
+    ) -> float:
         """Sign an unsigned point-to-mesh ``distance``: negative when ``centre`` lies behind
         the nearest triangle ``face`` of world mesh ``mesh_index`` (inside / below the ground)."""
         normal = self.face_normals[mesh_index][face]
@@ -154,13 +172,21 @@ class SceneChecker(CollisionChecker):
         centres = poses[:, :3, 3]
         # self broad phase: bounding spheres
         a, b = self.obj_pairs[:, 0], self.obj_pairs[:, 1]
-        gap = np.linalg.norm(centres[a] - centres[b], axis=1) - self.obj_radius[a] - self.obj_radius[b]
+        gap = (
+            np.linalg.norm(centres[a] - centres[b], axis=1)
+            - self.obj_radius[a]
+            - self.obj_radius[b]
+        )
         self_cand = self.obj_pairs[gap < 0]
         # environment broad phase: global top first, then the height grid
         clearance = centres[:, 2] - self.obj_radius - self.world_top
         near = np.flatnonzero(clearance <= self.horizon)
         if len(near):
-            local = centres[near, 2] - self.obj_radius[near] - self.height.max_over(centres[near, :2], self.obj_radius[near])
+            local = (
+                centres[near, 2]
+                - self.obj_radius[near]
+                - self.height.max_over(centres[near, :2], self.obj_radius[near])
+            )
             near = near[local <= self.horizon]
         moved = np.union1d(self_cand.reshape(-1), near)
         if len(moved):
@@ -177,18 +203,28 @@ class SceneChecker(CollisionChecker):
             # which meshes' bounding boxes each near object's sphere (plus the horizon) reaches
             reach = (self.obj_radius[near] + self.horizon)[:, None, None]
             c = centres[near][:, None, :]
-            hit = np.all((c + reach >= self.mesh_bounds[None, :, 0]) & (c - reach <= self.mesh_bounds[None, :, 1]), axis=-1)
+            hit = np.all(
+                (c + reach >= self.mesh_bounds[None, :, 0])
+                & (c - reach <= self.mesh_bounds[None, :, 1]),
+                axis=-1,
+            )
             meshes = [np.flatnonzero(row) for row in hit]
             for o, d in zip(near, self._world_distances(near, meshes), strict=True):
                 link = int(self.obj_link[o])
                 link_dist[link] = min(link_dist.get(link, np.inf), float(d))
         env_links, min_env = [], np.inf
         for link, d in sorted(link_dist.items()):
-            excused = link in self.foot_links and stance[self.limb_of_foot[link]] and d >= -self.stance_tolerance
+            excused = (
+                link in self.foot_links
+                and stance[self.limb_of_foot[link]]
+                and d >= -self.stance_tolerance
+            )
             if excused:
                 continue
             min_env = min(min_env, d)
-            if d < self.contact_margin:  # touching (within the margin) counts: swing feet must clear
+            if (
+                d < self.contact_margin
+            ):  # touching (within the margin) counts: swing feet must clear
                 env_links.append(names[link])
         return CollisionReport(
             self_pairs=tuple(sorted(self_pairs)),
@@ -199,4 +235,3 @@ class SceneChecker(CollisionChecker):
                 "self_depth": float(depth_self.max()) if len(depth_self) else 0.0,
             },
         )
-

@@ -68,7 +68,9 @@ class TrimeshChecker(SceneChecker):
                 t = np.eye(4)
                 t[:3, 3] = centre
                 self.probe.set_transform("p", t)
-                dist, names, data = self.probe.min_distance_other(self.world_cm, return_names=True, return_data=True)
+                dist, names, data = self.probe.min_distance_other(
+                    self.world_cm, return_names=True, return_data=True
+                )
                 wname = names[1] if names[0] == "p" else names[0]
                 if dist < 0:  # FCL signed the distance itself (probe inside a closed mesh)
                     d = dist - 1e-7

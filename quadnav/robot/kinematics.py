@@ -26,9 +26,15 @@ class IKSettings:
     angle_tolerance: float = 1e-3  # radians, for commanded foot orientations
     max_iterations: int = 60
     damping: float = 0.01  # DLS damping (metres): keeps steps bounded near singularities
-    orientation_weight: float = 0.5  # metres per radian: rotation error weight against position error
+    orientation_weight: float = (
+        0.5  # metres per radian: rotation error weight against position error
+    )
     null_gain: float = 0.2  # pull toward the nominal posture in the null space of redundant limbs
     max_step: float = 0.4  # radians: largest joint change per iteration
+
+
+_VEE_ROW, _VEE_COL = np.array([2, 0, 1]), np.array([1, 2, 0])  # (x, y, z) of a skew matrix
+_C1, _C2 = np.array([1, 2, 0]), np.array([2, 0, 1])  # cross product index shuffles
 
 
 def _skew(a: np.ndarray) -> np.ndarray:
@@ -42,13 +48,15 @@ def _skew(a: np.ndarray) -> np.ndarray:
 class LimbChains:
     """The four limbs of ``urdf`` as constant transforms and joint axes, limb order 1..4."""
 
-    def __init__(self, urdf: Urdf, limb_joints: list[tuple[str, ...]], foot_links: list[str]) -> None:
+    def __init__(
+        self, urdf: Urdf, limb_joints: list[tuple[str, ...]], foot_links: list[str]
+    ) -> None:
         self.n = len(limb_joints[0])
         n = self.n
         self.origins = np.zeros((4, n, 4, 4))  # frame after joint k-1 (or torso) -> joint k frame
         self.axes = np.zeros((4, n, 3))
         self.tails = np.zeros((4, 4, 4))  # frame after the last joint -> foot link
-        for i, (names, foot) in enumerate(zip(limb_joints, foot_links, strict=True)):
+        for i, (_names, foot) in enumerate(zip(limb_joints, foot_links, strict=True)):
             k, acc = 0, np.eye(4)
             for joint in urdf.path_to(foot):
                 acc = acc @ joint.origin
@@ -68,11 +76,16 @@ class LimbChains:
         for link in urdf.links:
             path = urdf.path_to(link)
             movable = tuple(j.name for j in path if j.type in MOVABLE)
-            limb = next((i for i, names in enumerate(limb_joints) if names[: len(movable)] == movable), None)
+            limb = next(
+                (i for i, names in enumerate(limb_joints) if names[: len(movable)] == movable), None
+            )
             if limb is None:
                 from quadnav.errors import InputError
 
-                raise InputError(f"urdf {urdf.path}: link {link} is moved by joints {movable} that are not one limb's")
+                raise InputError(
+                    f"urdf {urdf.path}: link {link} is moved by joints {movable}, "
+                    "which are not one limb's"
+                )
             tail = np.eye(4)
             for joint in reversed(path):
                 if joint.type in MOVABLE:
@@ -102,17 +115,13 @@ class LimbChains:
         return frames[..., self.n, :, :] @ self.tails
 
     def jacobian(self, frames: np.ndarray, foot: np.ndarray, orientation: bool) -> np.ndarray:
-        """``(..., 4, 3 or 6, n)`` geometric Jacobian of the foot origin ``(..., 4, 3)`` (and rotation)."""
+        """``(..., 4, 3 or 6, n)`` geometric Jacobian of the foot origin (and rotation)."""
         z = (frames[..., 1:, :3, :3] @ self.axes[..., None])[..., 0]  # joint axes, (..., 4, n, 3)
         d = foot[..., None, :] - frames[..., 1:, :3, 3]
-        rows = [
-            z[..., 1] * d[..., 2] - z[..., 2] * d[..., 1],
-            z[..., 2] * d[..., 0] - z[..., 0] * d[..., 2],
-            z[..., 0] * d[..., 1] - z[..., 1] * d[..., 0],
-        ]
-        if orientation:
-            rows += [z[..., 0], z[..., 1], z[..., 2]]
-        return np.stack(rows, axis=-2)
+        # z x d with index shuffles (np.cross costs several times more on small arrays)
+        jp = z[..., _C1] * d[..., _C2] - z[..., _C2] * d[..., _C1]
+        j = np.concatenate([jp, z], axis=-1) if orientation else jp
+        return np.swapaxes(j, -1, -2)
 
     def solve(
         self,
@@ -131,7 +140,9 @@ class LimbChains:
         """
         shape = np.broadcast_shapes(np.shape(q0), np.shape(targets)[:-1] + (self.n,))
         batch = shape[:-2]
-        q = np.clip(np.broadcast_to(np.asarray(q0, dtype=np.float64), shape), lower, upper).reshape(-1, 4, self.n)
+        q = np.clip(np.broadcast_to(np.asarray(q0, dtype=np.float64), shape), lower, upper).reshape(
+            -1, 4, self.n
+        )
         targets = np.broadcast_to(targets, batch + (4, 3)).reshape(-1, 4, 3)
         orient = rotations is not None
         if orient:
@@ -144,15 +155,26 @@ class LimbChains:
         while len(active):
             qa = q[active]
             qa, pa, ra, done, used = self._iterate(
-                targets[active], None if rotations is None else rotations[active], qa, lower, upper,
-                q_rest[active], settings, settings.max_iterations - it,
+                targets[active],
+                None if rotations is None else rotations[active],
+                qa,
+                lower,
+                upper,
+                q_rest[active],
+                settings,
+                settings.max_iterations - it,
             )
             q[active], perr[active], rerr[active] = qa, pa, ra
             it += used
             active = active[~done]
             if it >= settings.max_iterations:
                 break
-        return q.reshape(shape), np.sqrt(perr).reshape(batch + (4,)), np.sqrt(rerr).reshape(batch + (4,)), it
+        return (
+            q.reshape(shape),
+            np.sqrt(perr).reshape(batch + (4,)),
+            np.sqrt(rerr).reshape(batch + (4,)),
+            it,
+        )
 
     def _iterate(self, targets, rotations, q, lower, upper, q_rest, settings, budget):
         """Up to ``budget`` DLS iterations, stopping early when a quarter of the batch (or
@@ -163,9 +185,7 @@ class LimbChains:
         if orient:
             w[3:] = settings.orientation_weight
         redundant = self.n > m
-        # two systems solved in one call: damped for the task step, near-exact for the
-        # null-space projector (a damped projector would leak the posture pull into the task)
-        lam = np.stack([settings.damping**2 * np.eye(m), 1e-9 * np.eye(m)]) if redundant else settings.damping**2 * np.eye(m)
+        eye_m = np.eye(m)
         tol2, atol2 = settings.tolerance**2, settings.angle_tolerance**2
         it = 0
         n_batch = len(q)
@@ -179,10 +199,7 @@ class LimbChains:
                 # sin(angle) * axis of the error (cheap); the trace rules out angles past 90 deg,
                 # where a small sine would otherwise pass for convergence
                 er_m = rotations @ np.swapaxes(frot, -1, -2)
-                er = 0.5 * np.stack(
-                    [er_m[..., 2, 1] - er_m[..., 1, 2], er_m[..., 0, 2] - er_m[..., 2, 0], er_m[..., 1, 0] - er_m[..., 0, 1]],
-                    axis=-1,
-                )
+                er = 0.5 * (er_m - np.swapaxes(er_m, -1, -2))[..., _VEE_ROW, _VEE_COL]
                 rerr2 = np.sum(er * er, axis=-1)
                 rerr2 = np.where(np.trace(er_m, axis1=-2, axis2=-1) > 1.0, rerr2, 4.0)
                 done = (perr2 < tol2) & (rerr2 < atol2)
@@ -193,21 +210,28 @@ class LimbChains:
                 e = ep
             robot_done = done.all(axis=-1)
             n_done = int(robot_done.sum())
-            if it >= budget or n_done == n_batch or (n_batch > 8 and n_done >= max(1, n_batch // 4)):
+            if (
+                it >= budget
+                or n_done == n_batch
+                or (n_batch > 8 and n_done >= max(1, n_batch // 4))
+            ):
                 return q, perr2, rerr2, robot_done, it
             it += 1
             jac = self.jacobian(fr, fpos, orient) * w[:, None]
             jt = np.swapaxes(jac, -1, -2)
-            a = jac @ jt
+            # damping shrinks with the error: bounded steps far away and near singularities,
+            # Gauss-Newton speed close to the answer, and a null-space pull that stops
+            # leaking into the task as the error vanishes
+            enorm = np.sqrt(perr2 + rerr2)[..., None, None]
+            a = jac @ jt + settings.damping**2 * np.clip(enorm / 0.05, 1e-6, 1.0) * eye_m
             if redundant:
-                rhs = np.concatenate([e[..., None], jac], axis=-1)
-                sol = np.linalg.solve(a + lam[:, None, None], np.stack([rhs, rhs]))
-                dq = (jt @ sol[0][..., :1])[..., 0]
+                sol = np.linalg.solve(a, np.concatenate([e[..., None], jac], axis=-1))
+                dq = (jt @ sol[..., :1])[..., 0]
                 pull = settings.null_gain * (q_rest - q)
                 # (I - J+ J) pull: move along the self-motion manifold toward the rest posture
-                dq += pull - (jt @ (sol[1][..., 1:] @ pull[..., None]))[..., 0]
+                dq += pull - (jt @ (sol[..., 1:] @ pull[..., None]))[..., 0]
             else:
-                dq = (jt @ np.linalg.solve(a + lam, e[..., None]))[..., 0]
+                dq = (jt @ np.linalg.solve(a, e[..., None]))[..., 0]
             step = np.max(np.abs(dq), axis=-1, keepdims=True)
             dq *= np.minimum(1.0, settings.max_step / np.maximum(step, 1e-12))
             dq[done] = 0.0

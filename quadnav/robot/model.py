@@ -24,7 +24,14 @@ from quadnav.robot.ik import IKResult
 from quadnav.robot.kinematics import IKSettings, LimbChains
 from quadnav.robot.spec import Reach, RobotSpec
 from quadnav.robot.spec_file import load_robot_file
-from quadnav.robot.transforms import matrix_to_pose, matrix_to_quat, pose_to_matrix, quat_to_matrix, rot_z, yaw_of
+from quadnav.robot.transforms import (
+    matrix_to_pose,
+    matrix_to_quat,
+    pose_to_matrix,
+    quat_to_matrix,
+    rot_z,
+    yaw_of,
+)
 from quadnav.robot.urdf import MOVABLE, Shape
 
 EZ = np.array([0.0, 0.0, 1.0])
@@ -47,7 +54,11 @@ class RobotModel:
         ik_damping: float = 0.01,
         reach_cache_dir: str | None = "~/.cache/quadnav/reach",
     ) -> None:
-        for key, value in (("ik_tolerance", ik_tolerance), ("ik_angle_tolerance", ik_angle_tolerance), ("ik_damping", ik_damping)):
+        for key, value in (
+            ("ik_tolerance", ik_tolerance),
+            ("ik_angle_tolerance", ik_angle_tolerance),
+            ("ik_damping", ik_damping),
+        ):
             if not value > 0:
                 raise ConfigError(f"robot.{key}={value}: must be > 0")
         if int(ik_max_iterations) < 1:
@@ -57,7 +68,9 @@ class RobotModel:
         self.name = name or self.spec.name
         self.urdf = self.file.urdf
         self.reach_cache_dir = reach_cache_dir
-        self.settings = IKSettings(ik_tolerance, ik_angle_tolerance, int(ik_max_iterations), ik_damping)
+        self.settings = IKSettings(
+            ik_tolerance, ik_angle_tolerance, int(ik_max_iterations), ik_damping
+        )
         limbs = self.spec.limbs
         self.n_limb_joints = len(limbs[0].joints)
         self.joint_names: tuple[str, ...] = tuple(j for limb in limbs for j in limb.joints)
@@ -67,20 +80,27 @@ class RobotModel:
             lo, hi = self.file.joint_limits.get(jname, (joint.lower, joint.upper))
             if not (np.isfinite(lo) and np.isfinite(hi)):
                 raise InputError(
-                    f"robot spec {self.spec.source}: key joint_limits.{jname}: the URDF joint has no limits; give [lower, upper]"
+                    f"robot spec {self.spec.source}: key joint_limits.{jname}: the URDF joint "
+                    "has no limits; give [lower, upper]"
                 )
             lower.append(lo)
             upper.append(hi)
         self.lower, self.upper = np.array(lower), np.array(upper)
         torso = self.spec.torso_link
         self.link_names: tuple[str, ...] = (torso, *[n for n in self.urdf.links if n != torso])
-        self.chains = LimbChains(self.urdf, [limb.joints for limb in limbs], list(self.spec.foot_links))
+        self.chains = LimbChains(
+            self.urdf, [limb.joints for limb in limbs], list(self.spec.foot_links)
+        )
         info = [self.chains.link_limb[n] for n in self.link_names]
         self._link_limb = np.array([max(limb, 0) for limb, _, _ in info])
         self._link_k = np.array([k for _, k, _ in info])
         self._link_tail = np.array([tail for _, _, tail in info])
         self.foot_index = np.array([self.link_names.index(f) for f in self.spec.foot_links])
-        self.sole_offset = self.file.sole_offset if self.file.sole_offset is not None else self._foot_sphere_radius()
+        self.sole_offset = (
+            self.file.sole_offset
+            if self.file.sole_offset is not None
+            else self._foot_sphere_radius()
+        )
         self._lower4 = self.lower.reshape(4, -1)
         self._upper4 = self.upper.reshape(4, -1)
         self._nominal_q = self._solve_nominal()
@@ -95,11 +115,14 @@ class RobotModel:
         return np.arange((limb - 1) * n, limb * n)
 
     def nominal_q(self) -> np.ndarray:
-        """The base-state posture: feet on flat ground at the base state, torso at nominal height."""
+        """The base-state posture: feet on flat ground at the base state, torso at nominal
+        height."""
         return self._nominal_q.copy()
 
     def nominal_torso(self, x: float, y: float, yaw: float, ground_z: float = 0.0) -> np.ndarray:
-        return np.array([x, y, ground_z + self.spec.nominal_height, 0.0, 0.0, np.sin(yaw / 2), np.cos(yaw / 2)])
+        return np.array(
+            [x, y, ground_z + self.spec.nominal_height, 0.0, 0.0, np.sin(yaw / 2), np.cos(yaw / 2)]
+        )
 
     # ----- forward kinematics -------------------------------------------------------------
 
@@ -128,7 +151,8 @@ class RobotModel:
     # ----- inverse kinematics -------------------------------------------------------------
 
     def level_foot_rotations(self, torso: np.ndarray) -> np.ndarray:
-        """``(4, 3, 3)`` world foot orientations that keep each foot level, turned with the torso's yaw."""
+        """``(4, 3, 3)`` world foot orientations keeping each foot level, turned with the torso's
+        yaw."""
         return rot_z(yaw_of(np.asarray(torso)[3:7])) @ self._nominal_foot_rot
 
     def ik(self, torso, feet, foot_quats=None, seed=None) -> IKResult:
@@ -142,25 +166,39 @@ class RobotModel:
         torso = np.asarray(torso, dtype=np.float64)
         feet = np.asarray(feet, dtype=np.float64).reshape(4, 3)
         q0 = self._nominal_q if seed is None else np.asarray(seed, dtype=np.float64)
-        if not (np.all(np.isfinite(torso)) and np.all(np.isfinite(feet)) and np.all(np.isfinite(q0))):
+        if not (
+            np.all(np.isfinite(torso)) and np.all(np.isfinite(feet)) and np.all(np.isfinite(q0))
+        ):
             return IKResult(self._nominal_q.copy(), False, float("inf"), 0)
         t = pose_to_matrix(torso)
         targets = (feet + self.sole_offset * EZ - t[:3, 3]) @ t[:3, :3]
         rotations = None
         if self.spec.foot_orientation:
-            world = self.level_foot_rotations(torso) if foot_quats is None else quat_to_matrix(np.asarray(foot_quats).reshape(4, 4))
+            world = (
+                self.level_foot_rotations(torso)
+                if foot_quats is None
+                else quat_to_matrix(np.asarray(foot_quats).reshape(4, 4))
+            )
             rotations = t[:3, :3].T @ world
         result = self._solve(targets, rotations, q0)
         if not result.ok and seed is not None:
             retry = self._solve(targets, rotations, self._nominal_q)
             if retry.ok or retry.residual < result.residual:
-                result = IKResult(retry.q, retry.ok, retry.residual, result.iterations + retry.iterations)
+                result = IKResult(
+                    retry.q, retry.ok, retry.residual, result.iterations + retry.iterations
+                )
         return result
 
     def _solve(self, targets: np.ndarray, rotations: np.ndarray | None, q0: np.ndarray) -> IKResult:
         s = self.settings
         q, perr, rerr, it = self.chains.solve(
-            targets, rotations, q0.reshape(4, -1), self._lower4, self._upper4, self._nominal_q.reshape(4, -1), s
+            targets,
+            rotations,
+            q0.reshape(4, -1),
+            self._lower4,
+            self._upper4,
+            self._nominal_q.reshape(4, -1),
+            s,
         )
         ok = bool(np.all(perr < s.tolerance) and np.all(rerr < s.angle_tolerance))
         return IKResult(q.reshape(-1), ok, float(np.max(perr)), it)
@@ -179,7 +217,8 @@ class RobotModel:
             self.settings = settings
         if not result.ok:
             raise InputError(
-                f"robot spec {self.spec.source}: key limbs[].base_state: the base state is not reachable at "
+                f"robot spec {self.spec.source}: key limbs[].base_state: the base state is not "
+                "reachable at "
                 f"nominal_height={self.spec.nominal_height} (IK residual {result.residual:.4f} m); "
                 "check base_state, nominal_height and the limbs' seed"
             )
@@ -189,7 +228,9 @@ class RobotModel:
 
     def _foot_sphere_radius(self) -> float:
         shapes = self.urdf.shapes[self.spec.foot_links[0]]
-        spheres = [s.size[0] for s in shapes if s.kind == "sphere" and np.allclose(s.origin[:3, 3], 0)]
+        spheres = [
+            s.size[0] for s in shapes if s.kind == "sphere" and np.allclose(s.origin[:3, 3], 0)
+        ]
         return float(max(spheres)) if spheres else 0.0
 
     def link_masses(self) -> np.ndarray:
@@ -197,16 +238,18 @@ class RobotModel:
         return np.array([self.urdf.masses.get(name, 0.0) for name in self.link_names])
 
     def link_shapes(self) -> list[list[Shape]]:
-        """Collision primitives per link, ``link_names`` order (empty for links without geometry)."""
+        """Collision primitives per link, ``link_names`` order (empty: a link without geometry)."""
         return [self.urdf.shapes[name] for name in self.link_names]
 
     @cached_property
     def self_collision_pairs(self) -> tuple[tuple[int, int], ...]:
-        """Index pairs of links with geometry that may collide: not adjacent, not allowed by the spec."""
+        """Index pairs of links with geometry that may collide: not adjacent, not allowed."""
         group = {}
         for name in self.link_names:  # a link and the links fixed to it move as one body
             link = name
-            while link in self.urdf.parent_joint and self.urdf.parent_joint[link].type not in MOVABLE:
+            while (
+                link in self.urdf.parent_joint and self.urdf.parent_joint[link].type not in MOVABLE
+            ):
                 link = self.urdf.parent_joint[link].parent
             group[name] = link
         has_geom = {group[n] for n in self.link_names if self.urdf.shapes[n]}

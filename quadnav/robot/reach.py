@@ -47,7 +47,9 @@ def compute_reach(model: RobotModel) -> Reach:
     key = f"{model.spec.name}-{model.file.digest}-v{VERSION}"
     if key in _MEMORY:
         return _MEMORY[key]
-    path = Path(model.reach_cache_dir).expanduser() / f"{key}.npz" if model.reach_cache_dir else None
+    path = (
+        Path(model.reach_cache_dir).expanduser() / f"{key}.npz" if model.reach_cache_dir else None
+    )
     reach = _load(path) if path is not None and path.exists() else None
     if reach is None:
         reach = sample_reach(model)
@@ -55,8 +57,13 @@ def compute_reach(model: RobotModel) -> Reach:
             try:
                 path.parent.mkdir(parents=True, exist_ok=True)
                 tmp = path.with_suffix(".tmp.npz")
-                np.savez(tmp, pair_distance=reach.pair_distance, foot_radius=reach.foot_radius,
-                         range_radius=reach.range_radius, directional=reach.extras["directional"])
+                np.savez(
+                    tmp,
+                    pair_distance=reach.pair_distance,
+                    foot_radius=reach.foot_radius,
+                    range_radius=reach.range_radius,
+                    directional=reach.extras["directional"],
+                )
                 tmp.replace(path)
             except OSError as exc:  # a read-only home must not stop a run
                 log.warning("could not cache reach in %s: %s", path, exc)
@@ -67,14 +74,20 @@ def compute_reach(model: RobotModel) -> Reach:
 def _load(path: Path) -> Reach | None:
     try:
         with np.load(path) as data:
-            return Reach(data["pair_distance"], data["foot_radius"], data["range_radius"],
-                         {"directional": data["directional"], "cached": str(path)})
+            return Reach(
+                data["pair_distance"],
+                data["foot_radius"],
+                data["range_radius"],
+                {"directional": data["directional"], "cached": str(path)},
+            )
     except (OSError, KeyError, ValueError) as exc:
         log.warning("ignoring unreadable reach cache %s: %s", path, exc)
         return None
 
 
-def _solve_grid(model: RobotModel, height: float, offsets: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+def _solve_grid(
+    model: RobotModel, height: float, offsets: np.ndarray
+) -> tuple[np.ndarray, np.ndarray]:
     """IK for every offset ``(m, 2)`` applied to all four base-state feet; ok ``(m, 4)`` and
     the sample points ``(m, 4, 2)`` in the torso frame."""
     base = model.spec.base_state
@@ -84,7 +97,9 @@ def _solve_grid(model: RobotModel, height: float, offsets: np.ndarray) -> tuple[
     targets = np.concatenate([points, np.full((m, 4, 1), model.sole_offset - height)], axis=-1)
     rotations = None
     if model.spec.foot_orientation:
-        rotations = np.broadcast_to(model.level_foot_rotations(model.nominal_torso(0, 0, 0)), (m, 4, 3, 3))
+        rotations = np.broadcast_to(
+            model.level_foot_rotations(model.nominal_torso(0, 0, 0)), (m, 4, 3, 3)
+        )
     q0 = np.broadcast_to(model.nominal_q().reshape(4, -1), (m, 4, model.n_limb_joints))
     # fewer iterations than a run's IK: samples beyond the reach would otherwise use them all
     s = replace(model.settings, max_iterations=min(model.settings.max_iterations, 30))

@@ -41,7 +41,9 @@ class RobotFile:
     urdf: Urdf
     seeds: np.ndarray | None  # (4, n) joint guess per limb for the nominal posture
     joint_limits: dict[str, tuple[float, float]] = field(default_factory=dict)
-    sole_offset: float | None = None  # foot link origin height above the sole (m); None: its sphere radius
+    sole_offset: float | None = (
+        None  # foot link origin height above the sole (m); None: its sphere radius
+    )
     digest: str = ""  # hash of the spec and URDF text (the reach cache key)
 
 
@@ -90,7 +92,9 @@ def load_robot_file(spec: str | Path) -> RobotFile:
     try:
         raw = yaml.safe_load(text)
     except yaml.YAMLError as exc:
-        raise InputError(f"robot spec {file}: does not parse as YAML ({' '.join(str(exc).split())})") from exc
+        raise InputError(
+            f"robot spec {file}: does not parse as YAML ({' '.join(str(exc).split())})"
+        ) from exc
     if not isinstance(raw, dict):
         raise InputError(f"robot spec {file}: expected a mapping of keys")
     urdf_path = resolve_urdf(str(_need(raw, "urdf", file)), file)
@@ -100,7 +104,9 @@ def load_robot_file(spec: str | Path) -> RobotFile:
         raise InputError(f"robot spec {file}: key 'urdf': {exc}") from exc
     torso = str(raw.get("torso_link", urdf.root))
     if torso != urdf.root:
-        raise InputError(f"robot spec {file}: torso_link={torso!r} is not the URDF's root link {urdf.root!r}")
+        raise InputError(
+            f"robot spec {file}: torso_link={torso!r} is not the URDF's root link {urdf.root!r}"
+        )
 
     limbs_raw = _need(raw, "limbs", file)
     if not isinstance(limbs_raw, list) or len(limbs_raw) != 4:
@@ -108,7 +114,8 @@ def load_robot_file(spec: str | Path) -> RobotFile:
     numbers = [limb.get("number") if isinstance(limb, dict) else None for limb in limbs_raw]
     if sorted(n for n in numbers if isinstance(n, int)) != [1, 2, 3, 4]:
         raise InputError(
-            f"robot spec {file}: key 'limbs[].number'={numbers}: must be a permutation of 1, 2, 3, 4 "
+            f"robot spec {file}: key 'limbs[].number'={numbers}: must be a permutation of "
+            "1, 2, 3, 4 "
             "(1 front left, 2 front right, 3 back right, 4 back left)"
         )
     limbs: list[LimbSpec] = []
@@ -117,12 +124,16 @@ def load_robot_file(spec: str | Path) -> RobotFile:
         key = f"limbs[number={limb['number']}]"
         foot = str(_need(limb, "foot_link", file))
         if foot not in urdf.shapes:
-            raise InputError(f"robot spec {file}: key {key}.foot_link={foot!r} is not a link of {urdf_path}")
+            raise InputError(
+                f"robot spec {file}: key {key}.foot_link={foot!r} is not a link of {urdf_path}"
+            )
         movable = [j.name for j in urdf.path_to(foot) if j.type in MOVABLE]
         joints = [str(j) for j in limb.get("joints", movable)]
         for j in joints:
             if j not in urdf.joints:
-                raise InputError(f"robot spec {file}: key {key}.joints: {j!r} is not a joint of {urdf_path}")
+                raise InputError(
+                    f"robot spec {file}: key {key}.joints: {j!r} is not a joint of {urdf_path}"
+                )
         if joints != movable:
             raise InputError(
                 f"robot spec {file}: key {key}.joints={joints}: must be the movable joints from "
@@ -130,28 +141,47 @@ def load_robot_file(spec: str | Path) -> RobotFile:
             )
         base = limb.get("base_state")
         if not (isinstance(base, list | tuple) and len(base) == 2):
-            raise InputError(f"robot spec {file}: key {key}.base_state={base!r}: must be [x, y] (metres)")
-        limbs.append(LimbSpec(int(limb["number"]), tuple(joints), foot, (float(base[0]), float(base[1]))))
+            raise InputError(
+                f"robot spec {file}: key {key}.base_state={base!r}: must be [x, y] (metres)"
+            )
+        limbs.append(
+            LimbSpec(int(limb["number"]), tuple(joints), foot, (float(base[0]), float(base[1])))
+        )
         seed = limb.get("seed", [0.0] * len(joints))
         if len(seed) != len(joints):
-            raise InputError(f"robot spec {file}: key {key}.seed has {len(seed)} values for {len(joints)} joints")
+            raise InputError(
+                f"robot spec {file}: key {key}.seed has {len(seed)} values for {len(joints)} joints"
+            )
         seeds.append([float(v) for v in seed])
     if len({len(limb.joints) for limb in limbs}) != 1:
-        raise InputError(f"robot spec {file}: key 'limbs': every limb must have the same number of joints")
+        raise InputError(
+            f"robot spec {file}: key 'limbs': every limb must have the same number of joints"
+        )
 
     allowed = []
     for pair in raw.get("allowed_collisions", []) or []:
-        if not (isinstance(pair, list | tuple) and len(pair) == 2 and all(p in urdf.shapes for p in pair)):
-            raise InputError(f"robot spec {file}: key allowed_collisions: {pair!r} is not a pair of URDF links")
+        if not (
+            isinstance(pair, list | tuple)
+            and len(pair) == 2
+            and all(p in urdf.shapes for p in pair)
+        ):
+            raise InputError(
+                f"robot spec {file}: key allowed_collisions: {pair!r} is not a pair of URDF links"
+            )
         allowed.append((str(pair[0]), str(pair[1])))
     limits = {}
     for name, bounds in (raw.get("joint_limits", {}) or {}).items():
         if name not in urdf.joints or len(bounds) != 2 or not float(bounds[0]) < float(bounds[1]):
-            raise InputError(f"robot spec {file}: key joint_limits.{name}={bounds!r}: needs a URDF joint and lower < upper")
+            raise InputError(
+                f"robot spec {file}: key joint_limits.{name}={bounds!r}: needs a URDF joint "
+                "and lower < upper"
+            )
         limits[str(name)] = (float(bounds[0]), float(bounds[1]))
     step_order = tuple(int(v) for v in raw.get("step_order", (3, 2, 4, 1)))
     if sorted(step_order) != [1, 2, 3, 4]:
-        raise InputError(f"robot spec {file}: key step_order={list(step_order)}: must be a permutation of 1..4")
+        raise InputError(
+            f"robot spec {file}: key step_order={list(step_order)}: must be a permutation of 1..4"
+        )
     sole = raw.get("sole_offset")
     spec = RobotSpec(
         name=str(raw.get("name", file.parent.name)),
@@ -166,4 +196,6 @@ def load_robot_file(spec: str | Path) -> RobotFile:
         source=file,
     )
     digest = hashlib.sha1(text.encode() + urdf_path.read_bytes()).hexdigest()[:16]
-    return RobotFile(spec, urdf, np.array(seeds), limits, None if sole is None else float(sole), digest)
+    return RobotFile(
+        spec, urdf, np.array(seeds), limits, None if sole is None else float(sole), digest
+    )

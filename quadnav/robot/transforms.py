@@ -44,25 +44,45 @@ def matrix_to_quat(r: np.ndarray) -> np.ndarray:
         if case == 0:
             s = np.sqrt(1.0 + tr[sel]) * 2
             out[sel] = np.stack(
-                [(a[:, 2, 1] - a[:, 1, 2]) / s, (a[:, 0, 2] - a[:, 2, 0]) / s, (a[:, 1, 0] - a[:, 0, 1]) / s, s / 4],
+                [
+                    (a[:, 2, 1] - a[:, 1, 2]) / s,
+                    (a[:, 0, 2] - a[:, 2, 0]) / s,
+                    (a[:, 1, 0] - a[:, 0, 1]) / s,
+                    s / 4,
+                ],
                 axis=1,
             )
         elif case == 1:
             s = np.sqrt(1.0 + a[:, 0, 0] - a[:, 1, 1] - a[:, 2, 2]) * 2
             out[sel] = np.stack(
-                [s / 4, (a[:, 0, 1] + a[:, 1, 0]) / s, (a[:, 0, 2] + a[:, 2, 0]) / s, (a[:, 2, 1] - a[:, 1, 2]) / s],
+                [
+                    s / 4,
+                    (a[:, 0, 1] + a[:, 1, 0]) / s,
+                    (a[:, 0, 2] + a[:, 2, 0]) / s,
+                    (a[:, 2, 1] - a[:, 1, 2]) / s,
+                ],
                 axis=1,
             )
         elif case == 2:
             s = np.sqrt(1.0 + a[:, 1, 1] - a[:, 0, 0] - a[:, 2, 2]) * 2
             out[sel] = np.stack(
-                [(a[:, 0, 1] + a[:, 1, 0]) / s, s / 4, (a[:, 1, 2] + a[:, 2, 1]) / s, (a[:, 0, 2] - a[:, 2, 0]) / s],
+                [
+                    (a[:, 0, 1] + a[:, 1, 0]) / s,
+                    s / 4,
+                    (a[:, 1, 2] + a[:, 2, 1]) / s,
+                    (a[:, 0, 2] - a[:, 2, 0]) / s,
+                ],
                 axis=1,
             )
         else:
             s = np.sqrt(1.0 + a[:, 2, 2] - a[:, 0, 0] - a[:, 1, 1]) * 2
             out[sel] = np.stack(
-                [(a[:, 0, 2] + a[:, 2, 0]) / s, (a[:, 1, 2] + a[:, 2, 1]) / s, s / 4, (a[:, 1, 0] - a[:, 0, 1]) / s],
+                [
+                    (a[:, 0, 2] + a[:, 2, 0]) / s,
+                    (a[:, 1, 2] + a[:, 2, 1]) / s,
+                    s / 4,
+                    (a[:, 1, 0] - a[:, 0, 1]) / s,
+                ],
                 axis=1,
             )
     out *= np.where(out[:, 3:4] < 0, -1.0, 1.0)
@@ -111,7 +131,7 @@ def rpy_to_matrix(rpy) -> np.ndarray:
 
 
 def matrix_to_rpy(r: np.ndarray) -> np.ndarray:
-    """A 3x3 rotation to URDF roll-pitch-yaw (inverse of ``rpy_to_matrix`` away from gimbal lock)."""
+    """A 3x3 rotation to URDF roll-pitch-yaw (``rpy_to_matrix``'s inverse off gimbal lock)."""
     pitch = np.arcsin(np.clip(-r[2, 0], -1.0, 1.0))
     roll = np.arctan2(r[2, 1], r[2, 2])
     yaw = np.arctan2(r[1, 0], r[0, 0])
@@ -141,9 +161,12 @@ def rot_z(yaw: float) -> np.ndarray:
 
 
 def rotation_error(r_target: np.ndarray, r_current: np.ndarray) -> np.ndarray:
-    """``(..., 3)`` axis-angle vector rotating ``r_current`` onto ``r_target`` (in the parent frame)."""
+    """``(..., 3)`` axis-angle vector rotating ``r_current`` onto ``r_target`` (parent frame)."""
     e = r_target @ np.swapaxes(r_current, -1, -2)
-    v = np.stack([e[..., 2, 1] - e[..., 1, 2], e[..., 0, 2] - e[..., 2, 0], e[..., 1, 0] - e[..., 0, 1]], axis=-1)
+    v = np.stack(
+        [e[..., 2, 1] - e[..., 1, 2], e[..., 0, 2] - e[..., 2, 0], e[..., 1, 0] - e[..., 0, 1]],
+        axis=-1,
+    )
     s = 0.5 * np.linalg.norm(v, axis=-1)
     c = 0.5 * (e[..., 0, 0] + e[..., 1, 1] + e[..., 2, 2] - 1.0)
     angle = np.arctan2(s, c)

@@ -92,7 +92,10 @@ def _floats(text: str | None, n: int, default: float, where: str) -> tuple[float
 def _origin(elem: ET.Element | None, where: str) -> np.ndarray:
     if elem is None:
         return np.eye(4)
-    return make_transform(_floats(elem.get("xyz"), 3, 0.0, where + " xyz"), _floats(elem.get("rpy"), 3, 0.0, where + " rpy"))
+    return make_transform(
+        _floats(elem.get("xyz"), 3, 0.0, where + " xyz"),
+        _floats(elem.get("rpy"), 3, 0.0, where + " rpy"),
+    )
 
 
 def _shapes(elem: ET.Element, base: Path, where: str) -> list[Shape]:
@@ -153,7 +156,9 @@ def read_urdf(path: str | Path) -> Urdf:
             raise InputError(f"urdf {path}: a <link> has no name")
         links.append(name)
         shapes[name] = [
-            s for c in link.findall("collision") for s in _shapes(c, path.parent, f"urdf {path}: link {name} collision")
+            s
+            for c in link.findall("collision")
+            for s in _shapes(c, path.parent, f"urdf {path}: link {name} collision")
         ]
         mass = link.find("inertial/mass")
         masses[name] = float(mass.get("value", 0)) if mass is not None else 0.0
@@ -164,7 +169,11 @@ def read_urdf(path: str | Path) -> Urdf:
         parent, child = j.find("parent"), j.find("child")
         if parent is None or child is None:
             raise InputError(f"{where}: needs <parent> and <child>")
-        axis = np.array(_floats(j.find("axis").get("xyz") if j.find("axis") is not None else None, 3, 0.0, where))
+        axis = np.array(
+            _floats(
+                j.find("axis").get("xyz") if j.find("axis") is not None else None, 3, 0.0, where
+            )
+        )
         if not np.any(axis):
             axis = np.array([1.0, 0.0, 0.0])
         limit = j.find("limit")
@@ -173,14 +182,22 @@ def read_urdf(path: str | Path) -> Urdf:
         if jtype == "revolute" and limit is not None and limit.get("lower") is not None:
             lower, upper = float(limit.get("lower")), float(limit.get("upper", 0))
         joints[name] = Joint(
-            name, jtype, parent.get("link", ""), child.get("link", ""), _origin(j.find("origin"), where),
-            axis / np.linalg.norm(axis), lower, upper,
+            name,
+            jtype,
+            parent.get("link", ""),
+            child.get("link", ""),
+            _origin(j.find("origin"), where),
+            axis / np.linalg.norm(axis),
+            lower,
+            upper,
         )
     urdf = Urdf(path, root.get("name", path.stem), links, joints, shapes, masses)
     for joint in joints.values():
         for end in (joint.parent, joint.child):
             if end not in shapes:
-                raise InputError(f"urdf {path}: joint {joint.name} names link {end!r}, which is not defined")
+                raise InputError(
+                    f"urdf {path}: joint {joint.name} names link {end!r}, which is not defined"
+                )
         urdf.parent_joint[joint.child] = joint
     if len([n for n in links if n not in urdf.parent_joint]) != 1:
         raise InputError(f"urdf {path}: the links do not form one tree")

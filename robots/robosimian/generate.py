@@ -71,17 +71,22 @@ def link(name, mass, inertia, shapes=(), inertial_xyz=(0, 0, 0)) -> str:
     return (
         f'  <link name="{name}">\n    <inertial>\n      <origin xyz="{fmt(inertial_xyz)}"/>\n'
         f'      <mass value="{mass:g}"/>\n'
-        f'      <inertia ixx="{ixx:.6g}" ixy="0" ixz="0" iyy="{iyy:.6g}" iyz="0" izz="{izz:.6g}"/>\n'
+        f'      <inertia ixx="{ixx:.6g}" ixy="0" ixz="0" iyy="{iyy:.6g}" iyz="0"'
+        f' izz="{izz:.6g}"/>\n'
         f"    </inertial>\n{body}\n  </link>"
     )
 
 
-def joint(name, kind, parent, child, xyz=(0, 0, 0), rpy=(0, 0, 0), axis=None, lower=None, upper=None) -> str:
-    text = f'  <joint name="{name}" type="{kind}">\n    <parent link="{parent}"/>\n    <child link="{child}"/>\n'
+def joint(
+    name, kind, parent, child, xyz=(0, 0, 0), rpy=(0, 0, 0), axis=None, lower=None, upper=None
+) -> str:
+    text = f'  <joint name="{name}" type="{kind}">\n    <parent link="{parent}"/>\n'
+    text += f'    <child link="{child}"/>\n'
     text += f'    <origin xyz="{fmt(xyz)}" rpy="{fmt(rpy)}"/>\n'
     if axis is not None:
         text += f'    <axis xyz="{axis}"/>\n'
-        text += f'    <limit lower="{lower:g}" upper="{upper:g}" effort="{EFFORT:g}" velocity="{VELOCITY:g}"/>\n'
+        text += f'    <limit lower="{lower:g}" upper="{upper:g}"'
+        text += f' effort="{EFFORT:g}" velocity="{VELOCITY:g}"/>\n'
         text += '    <dynamics damping="1.0" friction="0.1"/>\n'
     return text + "  </joint>"
 
@@ -120,7 +125,9 @@ def urdf() -> str:
     mount_len = -SHOULDER[2] - lz / 2  # yaw actuator from the torso's underside to the shoulder
     for sx, sy in LIMBS.values():
         xyz = (sx * SHOULDER[0], sy * SHOULDER[1], -lz / 2 - mount_len / 2 + 0.01)
-        shapes.append((f'<cylinder radius="0.06" length="{mount_len + 0.02:.4g}"/>', xyz, (0, 0, 0)))
+        shapes.append(
+            (f'<cylinder radius="0.06" length="{mount_len + 0.02:.4g}"/>', xyz, (0, 0, 0))
+        )
     parts.append(link("torso", 60.0, inertia_box(60.0, *TORSO), shapes))
     half = math.pi / 2
     rest = nominal_angles()
@@ -130,21 +137,46 @@ def urdf() -> str:
         seg1, seg2 = L1 - 0.1, L2 - 0.1  # cylinders stop 5 cm short of each joint axis
         # link name, mass, inertia, shapes, inertial origin
         links = [
-            ("coxa", 3.0, inertia_box(3.0, COXA, 0.09, 0.09),
-             [('<box size="0.15 0.09 0.09"/>', (COXA / 2, 0, 0), (0, 0, 0))], (COXA / 2, 0, 0)),
+            (
+                "coxa",
+                3.0,
+                inertia_box(3.0, COXA, 0.09, 0.09),
+                [('<box size="0.15 0.09 0.09"/>', (COXA / 2, 0, 0), (0, 0, 0))],
+                (COXA / 2, 0, 0),
+            ),
             ("hip", 0.5, inertia_sphere(0.5, 0.04), [], (0, 0, 0)),
-            ("thigh", 5.0, inertia_cyl(5.0, 0.045, seg1),
-             [(f'<cylinder radius="0.045" length="{seg1:.4g}"/>', (L1 / 2, 0, 0), (0, half, 0))], (L1 / 2, 0, 0)),
+            (
+                "thigh",
+                5.0,
+                inertia_cyl(5.0, 0.045, seg1),
+                [(f'<cylinder radius="0.045" length="{seg1:.4g}"/>', (L1 / 2, 0, 0), (0, half, 0))],
+                (L1 / 2, 0, 0),
+            ),
             ("knee", 0.5, inertia_sphere(0.5, 0.04), [], (0, 0, 0)),
-            ("shin", 4.0, inertia_cyl(4.0, 0.04, seg2),
-             [(f'<cylinder radius="0.04" length="{seg2:.4g}"/>', (L2 / 2, 0, 0), (0, half, 0))], (L2 / 2, 0, 0)),
+            (
+                "shin",
+                4.0,
+                inertia_cyl(4.0, 0.04, seg2),
+                [(f'<cylinder radius="0.04" length="{seg2:.4g}"/>', (L2 / 2, 0, 0), (0, half, 0))],
+                (L2 / 2, 0, 0),
+            ),
             ("wrist", 0.5, inertia_sphere(0.5, 0.03), [], (0, 0, 0)),
         ]
         ankle_len = FOOT_HEIGHT - FOOT_RADIUS
         links.append(
-            ("ankle", 1.5, inertia_cyl(1.5, 0.035, ankle_len),
-             [(f'<cylinder radius="0.035" length="{ankle_len:.4g}"/>', (ankle_len / 2, 0, 0), (0, half, 0))],
-             (ankle_len / 2, 0, 0))
+            (
+                "ankle",
+                1.5,
+                inertia_cyl(1.5, 0.035, ankle_len),
+                [
+                    (
+                        f'<cylinder radius="0.035" length="{ankle_len:.4g}"/>',
+                        (ankle_len / 2, 0, 0),
+                        (0, half, 0),
+                    )
+                ],
+                (ankle_len / 2, 0, 0),
+            )
         )
         origins = [
             ((sx * SHOULDER[0], sy * SHOULDER[1], SHOULDER[2]), (0, 0, psi)),
@@ -156,15 +188,27 @@ def urdf() -> str:
             ((0, 0, 0), (0, 0, 0)),
         ]
         parent = "torso"
-        for (jname, axis, lo, hi), (xyz, rpy), (lname, mass, inertia, shp, com) in zip(JOINTS, origins, links, strict=True):
+        for (jname, axis, lo, hi), (xyz, rpy), (lname, mass, inertia, shp, com) in zip(
+            JOINTS, origins, links, strict=True
+        ):
             parts.append(link(p + lname, mass, inertia, shp, com))
             parts.append(joint(p + jname, "revolute", parent, p + lname, xyz, rpy, axis, lo, hi))
             parent = p + lname
         # the foot frame is the torso's orientation in the nominal posture (rolls and yaws zero)
         r_ankle = rz(psi) @ ry(rest[1] + rest[3] + rest[5])
-        parts.append(link(p + "foot", 0.5, inertia_sphere(0.5, FOOT_RADIUS),
-                          [(f'<sphere radius="{FOOT_RADIUS:g}"/>', (0, 0, 0), (0, 0, 0))]))
-        parts.append(joint(p + "foot_fixed", "fixed", parent, p + "foot", (ankle_len, 0, 0), rpy_of(r_ankle.T)))
+        parts.append(
+            link(
+                p + "foot",
+                0.5,
+                inertia_sphere(0.5, FOOT_RADIUS),
+                [(f'<sphere radius="{FOOT_RADIUS:g}"/>', (0, 0, 0), (0, 0, 0))],
+            )
+        )
+        parts.append(
+            joint(
+                p + "foot_fixed", "fixed", parent, p + "foot", (ankle_len, 0, 0), rpy_of(r_ankle.T)
+            )
+        )
     parts.append("</robot>")
     return "\n".join(parts) + "\n"
 
@@ -176,9 +220,9 @@ def robot_yaml() -> str:
         "name: robosimian",
         "urdf: robosimian.urdf          # relative to this file",
         "torso_link: torso",
-        f"foot_radius: {FOOT_RADIUS:g}              # end-effector radius (m): cost-map window and foot sphere",
-        f"nominal_height: {NOMINAL_HEIGHT:g}          # torso centre above the ground in the base state (m)",
-        "foot_orientation: true         # 7-DOF limbs: foot position and orientation can be commanded",
+        f"foot_radius: {FOOT_RADIUS:g}   # end-effector radius (m): cost window, foot sphere",
+        f"nominal_height: {NOMINAL_HEIGHT:g}   # torso centre above the ground, base state (m)",
+        "foot_orientation: true         # 7-DOF limbs: foot position and orientation commanded",
         "step_order: [3, 2, 4, 1]       # back right, front right, back left, front left",
         "limbs:",
     ]

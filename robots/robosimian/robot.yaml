@@ -2,9 +2,9 @@
 name: robosimian
 urdf: robosimian.urdf          # relative to this file
 torso_link: torso
-foot_radius: 0.05              # end-effector radius (m): cost-map window and foot sphere
-nominal_height: 0.65          # torso centre above the ground in the base state (m)
-foot_orientation: true         # 7-DOF limbs: foot position and orientation can be commanded
+foot_radius: 0.05   # end-effector radius (m): cost window, foot sphere
+nominal_height: 0.65   # torso centre above the ground, base state (m)
+foot_orientation: true         # 7-DOF limbs: foot position and orientation commanded
 step_order: [3, 2, 4, 1]       # back right, front right, back left, front left
 limbs:
   - number: 1

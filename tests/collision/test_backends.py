@@ -28,7 +28,14 @@ def flat_world(obstacle: bool = False) -> World:
         block = trimesh.creation.box(extents=(0.3, 0.3, 0.4))
         block.apply_translation((0.95, 0.6, 0.2))
         obstacles["block"] = block
-    return World(name="flat", terrain=[ground], region=(-4, -4, 4, 4), start=(0, 0, 0), goal=(1, 0, 0), obstacles=obstacles)
+    return World(
+        name="flat",
+        terrain=[ground],
+        region=(-4, -4, 4, 4),
+        start=(0, 0, 0),
+        goal=(1, 0, 0),
+        obstacles=obstacles,
+    )
 
 
 @pytest.fixture(scope="module")
@@ -143,7 +150,12 @@ def _fcl_clearances(fcl_checker: FclChecker, torso, q) -> np.ndarray:
     fcl_checker._set_poses(np.arange(len(poses)), poses)
     req = fcl.DistanceRequest(enable_signed_distance=True)
     objs = fcl_checker.objs
-    return np.array([fcl.distance(objs[a], objs[b], req, fcl.DistanceResult()) for a, b in fcl_checker.obj_pairs])
+    return np.array(
+        [
+            fcl.distance(objs[a], objs[b], req, fcl.DistanceResult())
+            for a, b in fcl_checker.obj_pairs
+        ]
+    )
 
 
 def _random_posture(m, torso, rng) -> np.ndarray:
@@ -201,18 +213,22 @@ def test_backends_agree_on_random_configurations(models, checkers, robot):
         for r in reps[1:]:
             assert r.self_pairs == reps[0].self_pairs
             assert r.env_links == reps[0].env_links
-        for link, d in dists[1].items():
+        for link, _d in dists[1].items():
             values = [dd.get(link, np.inf) for dd in dists]
             if all(np.isfinite(values)) and (min(values) >= 0 or link in m.spec.foot_links):
                 assert max(values) - min(values) < tol, (link, values)
-    assert compared > n // 4 and 0.1 * compared < collided < 0.9 * compared  # both verdicts exercised
+    assert (
+        compared > n // 4 and 0.1 * compared < collided < 0.9 * compared
+    )  # both verdicts exercised
 
 
 def test_built_from_config_and_bad_parameters(cfg_factory, models):
     world = flat_world()
     for name in ("pybullet", "fcl", "trimesh"):
         cfg = cfg_factory(f"collision={name}", "robot=a1")
-        checker = build(cfg.collision, CollisionChecker, "collision", robot=models("a1"), world=world)
+        checker = build(
+            cfg.collision, CollisionChecker, "collision", robot=models("a1"), world=world
+        )
         assert checker.stance_tolerance == pytest.approx(0.02)
         checker.close()
     with pytest.raises(ConfigError, match="stance_tolerance=-1"):

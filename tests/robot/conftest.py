@@ -7,7 +7,6 @@ import pytest
 from quadnav.robot.model import RobotModel
 
 
-
 @pytest.fixture(scope="session")
 def models(tmp_path_factory):
     cache: dict[str, RobotModel] = {}

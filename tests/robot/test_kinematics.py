@@ -108,7 +108,7 @@ def test_seeded_ik_tracks_in_few_iterations(models):
     torso = m.nominal_torso(0.0, 0.0, 0.0)
     feet = m.foot_positions(torso, m.nominal_q())
     q = m.nominal_q()
-    for k in range(10):  # the torso creeping forward, IK seeded with the previous answer
+    for _k in range(10):  # the torso creeping forward, IK seeded with the previous answer
         torso[0] += 0.01
         res = m.ik(torso, feet, seed=q)
         assert res.ok and res.iterations <= 4

@@ -16,7 +16,9 @@ def test_reach_values_make_sense(models, tmp_path):
     d = np.linalg.norm(m.spec.base_state[:, None] - m.spec.base_state[None], axis=-1)
     off = ~np.eye(4, dtype=bool)
     # the base state itself is a feasible stance
-    assert np.all(r.pair_distance[..., 0][off] <= d[off]) and np.all(d[off] <= r.pair_distance[..., 1][off])
+    assert np.all(r.pair_distance[..., 0][off] <= d[off]) and np.all(
+        d[off] <= r.pair_distance[..., 1][off]
+    )
     np.testing.assert_allclose(r.pair_distance, np.swapaxes(r.pair_distance, 0, 1))
 
 
@@ -31,7 +33,9 @@ def test_reach_is_cached_on_disk(tmp_path, monkeypatch):
     first = m.reach
     assert list(tmp_path.glob("a1-*.npz"))
     reach_module._MEMORY.clear()
-    monkeypatch.setattr(reach_module, "sample_reach", lambda model: (_ for _ in ()).throw(AssertionError))
+    monkeypatch.setattr(
+        reach_module, "sample_reach", lambda model: (_ for _ in ()).throw(AssertionError)
+    )
     second = RobotModel("a1", reach_cache_dir=str(tmp_path)).reach
     np.testing.assert_array_equal(first.pair_distance, second.pair_distance)
     np.testing.assert_array_equal(first.foot_radius, second.foot_radius)

@@ -51,7 +51,9 @@ def test_limb_numbering_not_a_permutation(tmp_path, numbers):
         for limb, n in zip(raw["limbs"], numbers, strict=True):
             limb["number"] = n
 
-    with pytest.raises(InputError, match=r"robot\.yaml: key 'limbs\[\]\.number'.*permutation of 1, 2, 3, 4"):
+    with pytest.raises(
+        InputError, match=r"robot\.yaml: key 'limbs\[\]\.number'.*permutation of 1, 2, 3, 4"
+    ):
         RobotModel(str(_copy_spec(tmp_path, edit)))
 
 
