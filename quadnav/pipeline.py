@@ -164,8 +164,10 @@ def run(cfg: DictConfig, out_dir: str | Path, skip_complete: bool = True) -> dic
         _finish(cfg, state, row, out_dir, complete)
         raise
     except Exception as exc:
+        # a bug, not an outcome: recorded, but left incomplete so a re-run tries again
         row.update(status="error", failed_stage=stage, message=f"{type(exc).__name__}: {exc}")
         (out_dir / "error.log").write_text(traceback.format_exc())
+        complete = False
     _finish(cfg, state, row, out_dir, complete)
     return row
 

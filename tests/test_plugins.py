@@ -9,8 +9,10 @@
   without YAML) run and are recorded in result.json, and ``quadnav-report`` puts a plugin
   run beside the built-in one; a bad ``_target_`` ends in exactly one stderr line.
 
-The pipeline runs use ``stop_after=body`` (the stages the plugins replace are the maps
-and the body planner); the later stages are covered by their own tests.
+The pipeline runs use ``stop_after=body``: the plugins replace the maps and the body
+planner, and the whole pipeline takes minutes (the later stages have their own tests; the
+full run with both plugins on the obstacle world ends ``ok``, goal reached, see
+examples/plugins/README.md).
 """
 
 from __future__ import annotations
@@ -26,7 +28,10 @@ import numpy as np
 import pytest
 from omegaconf import OmegaConf
 
+from quadnav.collision.base import CollisionChecker
+from quadnav.config import build, check_target, compose
 from quadnav.errors import ConfigError
+from quadnav.maps.cost import CostModel
 from quadnav.maps.gradient import gradient_map
 from quadnav.maps.grid_map import GridMap
 from quadnav.maps.report_cost import ReportCostModel
@@ -34,6 +39,8 @@ from quadnav.maps.scatter import build_scatter
 from quadnav.maps.terrain import TerrainMaps
 from quadnav.paths import REPO_ROOT
 from quadnav.planning.body.astar import AStarBodyPlanner
+from quadnav.planning.body.base import BodyPlanner
+from quadnav.robot.model import RobotModel
 
 PLUGINS = REPO_ROOT / "examples" / "plugins"
 sys.path.insert(0, str(PLUGINS))  # what PYTHONPATH=examples/plugins does for a user
@@ -120,6 +127,44 @@ def test_weighted_astar_expands_fewer_states_within_its_cost_bound():
 def test_weighted_astar_rejects_epsilon_below_one(eps):
     with pytest.raises(ConfigError, match=r"planner\.body\.epsilon="):
         WeightedAStarBodyPlanner(epsilon=eps)
+
+
+# ---- the option files and the type checks -------------------------------------------------
+
+PLUGIN_OPTIONS = sorted(
+    (str(f.parent.relative_to(PLUGINS / "conf")), f.stem)
+    for f in (PLUGINS / "conf").rglob("*.yaml")
+)
+BASES = {"planner/body": BodyPlanner, "costmap": CostModel}
+
+
+@pytest.mark.parametrize(
+    ("group", "option"), PLUGIN_OPTIONS, ids=[f"{g}={o}" for g, o in PLUGIN_OPTIONS]
+)
+def test_plugin_option_composes_and_builds(group, option):
+    cfg = compose([f"{group}={option}"], extra_search_path=[PLUGINS / "conf"])
+    assert cfg.hydra.runtime.choices[group] == option
+    node = OmegaConf.select(cfg, group.replace("/", "."))
+    assert isinstance(build(node, BASES[group], group), BASES[group])
+
+
+@pytest.mark.parametrize(
+    ("group", "base", "target", "problem"),
+    [
+        (
+            "collision",
+            CollisionChecker,
+            "quadnav_plugins.WeightedAStarBodyPlanner",
+            "not a CollisionChecker",
+        ),
+        ("robot", RobotModel, "quadnav_plugins.ObstaclePenaltyCostModel", "not a RobotModel"),
+        ("collision", CollisionChecker, "quadnav_plugins.nope.Checker", "has no attribute 'nope'"),
+    ],
+)
+def test_check_target_needs_no_construction(group, base, target, problem):
+    """Groups built from other stages' objects (robot, collision) can be checked up front."""
+    with pytest.raises(ConfigError, match=rf"^{group}: _target_={target}.*{problem}"):
+        check_target({"_target_": target}, base, group)
 
 
 # ---- through the command line ----------------------------------------------------------------

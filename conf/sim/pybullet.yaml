@@ -5,6 +5,8 @@ _target_: quadnav.sim.pybullet_replay.PybulletSimulator
 time_step: 0.004166666666666667  # physics and control step (s): pybullet's 240 Hz; the motion is interpolated
 gravity: -9.81                   # along world z (m/s^2)
 lateral_friction: 1.0            # Coulomb friction of the ground and the feet
+spinning_friction: 0.0           # torsional friction of the feet (N m per N)
+friction_anchor: true            # static friction holds a stance foot's contact point (no creep)
 settle_s: 0.5                    # before the motion: hold its first configuration and settle on the ground (s)
 hold_s: 0.5                      # after the motion: hold its last configuration (s)
 drop_m: 0.005                    # start this far above the planned pose, so nothing starts in penetration (m)

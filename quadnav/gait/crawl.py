@@ -294,9 +294,8 @@ class CrawlGait(Gait):
             1.875 * angle / self.max_rotation_rate,
         )
         n = max(2, int(math.ceil(duration / self.dt)) + 1)
-        s = smooth_profile(np.linspace(0.0, 1.0, n))[
-            1:
-        ]  # the first tick is the previous segment's last
+        # the first tick of the profile is the previous segment's last one: left out
+        s = smooth_profile(np.linspace(0.0, 1.0, n))[1:]
         xy = start[:2] + s[:, None] * (centre[:2] - start[:2])
         # the height follows the (smoothed) terrain under the torso; the offsets at both ends
         # are blended in so the path starts where the torso is and ends at the target
@@ -358,8 +357,9 @@ class CrawlGait(Gait):
         contact = np.zeros(len(arc), dtype=bool)
         lead = int(np.argmin(low)) if not low.all() else len(arc)
         trail = int(np.argmin(low[::-1])) if not low.all() else len(arc)
-        contact[:lead] = True
-        contact[len(arc) - trail :] = True
+        quarter = len(arc) // 4  # never more than a quarter of the swing at each end
+        contact[: min(lead, quarter)] = True
+        contact[len(arc) - min(trail, quarter) :] = True
         contact[-1] = True  # the last tick has landed
         return contact
 
@@ -387,14 +387,16 @@ class CrawlGait(Gait):
         self_col, env_col = self._check(collision, seg.torso, joints, seg.stance)
         feet = seg.feet
         if self.planner is not None and np.any(self_col | env_col) and ok[-1]:
-            planned = self._replan(seg, robot, collision, q_start, joints[-1], cspace_log)
-            if planned is not None:
-                torso, joints, ok2, s2, e2 = planned
+            planned = self._replan(seg, robot, collision, q_start, joints, ok, cspace_log)
+            # a planned transition is kept only when it is better than the straight one
+            if planned is not None and not _not_better(planned[2:], (ok, self_col, env_col)):
+                torso, joints, ok, self_col, env_col = planned
                 seg.torso = torso
                 feet = np.asarray(
                     [robot.foot_positions(t, q) for t, q in zip(torso, joints, strict=True)]
                 )
-                ok, self_col, env_col = ok2, s2, e2
+            elif planned is not None:
+                cspace_log.append(f"step {seg.step} {seg.kind}: planned path not better, dropped")
         state["q"] = joints[-1].copy()
         state["torso"] = seg.torso[-1].copy()
         com = seg.torso[:, :2] if self.com == "torso" else self._com(robot, seg.torso, joints)
@@ -427,40 +429,53 @@ class CrawlGait(Gait):
         report = collision.check(torso, q, stance)
         return not (report.self_collision or report.env_collision)
 
-    def _replan(self, seg: Segment, robot, collision, q0, q1, cspace_log):
-        """An OMPL path for a colliding segment whose end configurations are free, or None."""
-        n = len(seg.torso)
-        if not (
-            self._free(collision, seg.torso[0], q0, seg.stance[0])
-            and self._free(collision, seg.torso[-1], q1, seg.stance[-1])
-        ):
-            cspace_log.append(
-                f"step {seg.step} {seg.kind}: end configuration in collision, not replanned"
-            )
-            return None
-        if seg.kind == "swing":
-            idx = np.asarray(robot.limb_joints(seg.leg))
-            stance = seg.stance[0]
-            torso = seg.torso[0]
-            base_q = q1.copy()
+    def _replan(self, seg: Segment, robot, collision, q0, joints, ok, cspace_log):
+        """An OMPL transition for a colliding segment whose end configurations are free.
 
-            def valid(x: np.ndarray) -> bool:
-                q = base_q.copy()
-                q[idx] = x
-                return self._free(collision, torso, q, stance)
-
-            path = self.planner.plan(
-                q0[idx], q1[idx], robot.lower[idx], robot.upper[idx], valid, n + 1
-            )
-            if path is None:
-                cspace_log.append(f"step {seg.step} swing: no joint-space path found")
+        Returns ``(torso, joints, ok, self_col, env_col)`` for the whole segment, or None.
+        """
+        if seg.kind != "swing":
+            q1 = joints[-1]
+            free0 = self._free(collision, seg.torso[0], q0, seg.stance[0])
+            if not (free0 and self._free(collision, seg.torso[-1], q1, seg.stance[-1])):
+                cspace_log.append(f"step {seg.step} shift: end configuration in collision")
                 return None
-            joints = np.repeat(q1[None], n, axis=0)
-            joints[:, idx] = path[1:]
-            self_col, env_col = self._check(collision, seg.torso, joints, seg.stance)
-            cspace_log.append(f"step {seg.step} swing: planned in limb {seg.leg}'s joint space")
-            return seg.torso, joints, np.ones(n, dtype=bool), self_col, env_col
-        return self._replan_shift(seg, robot, collision, q0, cspace_log)
+            return self._replan_shift(seg, robot, collision, q0, cspace_log)
+        # a swing: plan between the first and last ticks where the foot is off the ground
+        # (the lift-off and touch-down ticks stay on the arc), foot not excused in between
+        leg = seg.leg
+        air = np.flatnonzero(~seg.stance[:, leg - 1])
+        if len(air) < 2 or not (ok[air[0]] and ok[air[-1]]):
+            cspace_log.append(f"step {seg.step} swing: no free lift-off/touch-down to plan between")
+            return None
+        i0, i1 = int(air[0]), int(air[-1])
+        stance, torso = seg.stance[i0], seg.torso[i0]
+        qa, qb = joints[i0], joints[i1]
+        if not (
+            self._free(collision, torso, qa, stance) and self._free(collision, torso, qb, stance)
+        ):
+            cspace_log.append(f"step {seg.step} swing: lift-off or touch-down in collision")
+            return None
+        idx = np.asarray(robot.limb_joints(leg))
+        base_q = qb.copy()
+
+        def valid(x: np.ndarray) -> bool:
+            q = base_q.copy()
+            q[idx] = x
+            return self._free(collision, torso, q, stance)
+
+        path = self.planner.plan(
+            qa[idx], qb[idx], robot.lower[idx], robot.upper[idx], valid, i1 - i0 + 1
+        )
+        if path is None:
+            cspace_log.append(f"step {seg.step} swing: no joint-space path found")
+            return None
+        out = joints.copy()
+        out[i0 : i1 + 1] = qb
+        out[i0 : i1 + 1, idx] = path
+        self_col, env_col = self._check(collision, seg.torso, out, seg.stance)
+        cspace_log.append(f"step {seg.step} swing: planned in limb {leg}'s joint space")
+        return seg.torso, out, ok.copy(), self_col, env_col
 
     def _replan_shift(self, seg: Segment, robot, collision, q0, cspace_log):
         """A torso path (x, y, z, roll, pitch, yaw) whose IK configurations are collision-free."""
@@ -533,6 +548,13 @@ class CrawlGait(Gait):
                 "cspace_planner": self.cspace_planner,
             },
         )
+
+
+def _not_better(new: tuple, old: tuple) -> bool:
+    """True when (ok, self_col, env_col) ``new`` has at least as many bad ticks as ``old``."""
+    bad_new = np.count_nonzero(~new[0]) + np.count_nonzero(new[1] | new[2])
+    bad_old = np.count_nonzero(~old[0]) + np.count_nonzero(old[1] | old[2])
+    return bool(bad_new >= bad_old)
 
 
 def _rpy(torso: np.ndarray) -> np.ndarray:

@@ -8,7 +8,7 @@ up to r solves. Then:
 
 - ``range_radius[i]``: the smallest such radius over directions at nominal height (the
   disc the gait's torso may wander in relative to the planted foot);
-- ``foot_radius[i]``: the same, but over torso heights nominal ± ``HEIGHT_SPREAD`` too
+- ``foot_radius[i]``: the same, but over torso heights nominal × (1 ± ``HEIGHT_SPREAD``) too
   (a successor foothold stays reachable while the gait moves the torso up and down);
 - ``pair_distance[i, j]``: min and max horizontal distance between any reachable sample
   of foot i and of foot j at nominal height (the min never below two foot radii).
@@ -34,11 +34,11 @@ if TYPE_CHECKING:
 
 log = logging.getLogger(__name__)
 
-VERSION = 1  # bump when the sampling changes, to invalidate cached files
+VERSION = 2  # bump when the sampling changes, to invalidate cached files
 N_DIRECTIONS = 24
 STEP = 0.02  # metres between samples along a direction
 CHUNK = 5  # samples per direction solved in one batch
-HEIGHT_SPREAD = 0.05  # metres above and below the nominal torso height
+HEIGHT_SPREAD = 0.075  # fraction of the nominal torso height above and below it (5 cm: robosimian)
 _MEMORY: dict[str, Reach] = {}
 
 
@@ -114,7 +114,7 @@ def sample_reach(model: RobotModel) -> Reach:
     angles = np.linspace(0, 2 * np.pi, N_DIRECTIONS, endpoint=False)
     dirs = np.column_stack([np.cos(angles), np.sin(angles)])
     h0 = model.spec.nominal_height
-    heights = (h0, h0 - HEIGHT_SPREAD, h0 + HEIGHT_SPREAD)
+    heights = (h0, h0 * (1 - HEIGHT_SPREAD), h0 * (1 + HEIGHT_SPREAD))
     directional = np.zeros((len(heights), N_DIRECTIONS, 4))
     alive = np.ones((len(heights), N_DIRECTIONS, 4), dtype=bool)
     samples: list[np.ndarray] = [model.spec.base_state[None].copy()]  # reachable points at h0

@@ -8,20 +8,31 @@ joints are commanded, so whether the robot stands, walks and arrives is up to ph
 
 ``replay`` returns result columns:
 
-- ``sim_fell``: the torso tilted beyond ``fall_tilt_deg`` or sank below ``fall_height_frac``
-  of its nominal height above the planned ground (``stop_on_fall`` ends the replay there);
+- ``sim_fell`` (and ``sim_fall_reason``): the torso tilted more than ``fall_tilt_deg`` from
+  its planned orientation (``tilt``), sank below ``fall_height_frac`` of its nominal height
+  above the planned ground (``low``), or rested on swing feet and shins (``unplanned_support``:
+  they carried ``fall_unplanned_load_frac`` of the weight for ``fall_unplanned_load_s``); a
+  wide robot that tips over is caught by its lifted leg long before it tilts far.
+  ``stop_on_fall`` ends the replay there;
 - ``sim_torso_err_m`` / ``sim_torso_rms_m``: max and RMS distance of the torso from its
   planned position at the same time;
 - ``sim_foot_slip_m``: max horizontal travel of a foot during a planned stance phase
   (from ``slip_grace_s`` after touch-down);
 - ``sim_goal_err_m``: final torso (x, y) to the world's goal; ``sim_max_tilt_deg``,
+  ``sim_unplanned_load`` (peak 0.1 s mean load on unplanned supports / weight),
   ``sim_joint_err_rad`` (max tracking error), ``sim_duration_s`` and ``sim_wall_s``;
 
 and ``"trace"``: a dict of arrays at the physics rate for the MCAP writer — ``t`` (n,)
 motion seconds (0 = the motion's first tick; the settling before it is not recorded),
 ``torso`` (n, 7) simulated poses, ``joints`` (n, n_joints) measured positions, ``feet``
-(n, 4, 3) foot link origins, ``contacts`` (n, 4) bool (foot touches the world) and
-``contact_force`` (n, 4) normal force in newtons.
+(n, 4, 3) foot link origins, ``contacts`` (n, 4) bool (foot touches the world),
+``contact_force`` (n, 4) and ``body_contact_force`` (n,) normal forces in newtons (feet;
+every other link), ``joints_cmd`` (n, n_joints) the targets, ``dt`` and ``weight_n``.
+
+Stance feet carry pybullet's friction anchor (``friction_anchor``): static friction that
+holds a contact point instead of letting the solver's per-step error creep. Without it the
+feet of robosimian crept ~1 cm per stance on flat ground, and the torso's yaw drifted by
+0.2 rad over a 140-step walk (final torso 0.97 m off the plan); with it, 1.6 mm.
 """
 
 from __future__ import annotations
@@ -45,6 +56,8 @@ class PybulletSimulator(Simulator):
         time_step: float = 1.0 / 240.0,
         gravity: float = -9.81,
         lateral_friction: float = 1.0,
+        spinning_friction: float = 0.0,
+        friction_anchor: bool = True,
         settle_s: float = 0.5,
         hold_s: float = 0.5,
         drop_m: float = 0.005,
@@ -76,6 +89,7 @@ class PybulletSimulator(Simulator):
             "slip_grace_s": slip_grace_s,
             "fall_height_frac": fall_height_frac,
             "fall_unplanned_load_s": fall_unplanned_load_s,
+            "spinning_friction": spinning_friction,
         }
         for key, value in non_negative.items():
             if not (np.isfinite(value) and value >= 0):
@@ -95,11 +109,12 @@ class PybulletSimulator(Simulator):
             )
         if int(solver_iterations) < 1:
             raise ConfigError(f"sim.solver_iterations={solver_iterations}: must be >= 1")
-        self.time_step, self.gravity, self.lateral_friction = (
-            float(time_step),
-            float(gravity),
+        self.time_step, self.gravity = float(time_step), float(gravity)
+        self.lateral_friction, self.spinning_friction = (
             float(lateral_friction),
+            float(spinning_friction),
         )
+        self.friction_anchor = bool(friction_anchor)
         self.settle_s, self.hold_s, self.drop_m = float(settle_s), float(hold_s), float(drop_m)
         self.position_gain, self.velocity_gain = float(position_gain), float(velocity_gain)
         self.max_force = None if max_force is None else float(max_force)
@@ -132,6 +147,7 @@ class PybulletSimulator(Simulator):
         return result
 
     def _load(self, client: int, motion, world: World, robot) -> tuple[int, np.ndarray, np.ndarray]:
+        """World and robot into ``client``; return the body, its joint indices and foot links."""
         p.setGravity(0.0, 0.0, self.gravity, physicsClientId=client)
         p.setPhysicsEngineParameter(
             fixedTimeStep=self.time_step,
@@ -164,8 +180,15 @@ class PybulletSimulator(Simulator):
         joints = np.array([by_joint[n] for n in robot.joint_names])
         feet = np.array([by_link[n] for n in robot.spec.foot_links])
         for link in feet:
+            # the friction anchor holds a contact where it started instead of letting the solver's
+            # small per-step errors add up: without it a stance foot creeps a little every step
             p.changeDynamics(
-                body, int(link), lateralFriction=self.lateral_friction, physicsClientId=client
+                body,
+                int(link),
+                lateralFriction=self.lateral_friction,
+                spinningFriction=self.spinning_friction,
+                frictionAnchor=int(self.friction_anchor),
+                physicsClientId=client,
             )
         for j, q in zip(joints, motion.joints[0], strict=True):
             p.resetJointState(body, int(j), float(q), physicsClientId=client)

@@ -1,11 +1,12 @@
 # Unitree A1 from pybullet_data (primitive collision geometry, URDF joint limits).
 # 3-DOF legs, position-only feet. Base state and nominal height are the FK of the
-# standing pose hip 0, thigh 0.8, calf -1.6 rad, toes on the ground.
+# standing pose hip 0, thigh 0.9, calf -1.8 rad (Unitree's usual stand: toes under the
+# hips), toes on the ground.
 name: a1
 urdf: pybullet_data://a1/a1.urdf
 torso_link: trunk
 foot_radius: 0.02          # toe sphere radius (m): cost-map window and foot sphere
-nominal_height: 0.299      # trunk origin above the ground when standing (m)
+nominal_height: 0.269      # trunk origin above the ground when standing (m)
 foot_orientation: false
 step_order: [3, 2, 4, 1]   # back right, front right, back left, front left
 limbs:
@@ -13,20 +14,20 @@ limbs:
     joints: [FL_hip_joint, FL_upper_joint, FL_lower_joint]
     foot_link: FL_toe
     base_state: [0.183, 0.132]
-    seed: [0.0, 0.8, -1.6]
+    seed: [0.0, 0.9, -1.8]
   - number: 2
     joints: [FR_hip_joint, FR_upper_joint, FR_lower_joint]
     foot_link: FR_toe
     base_state: [0.183, -0.132]
-    seed: [0.0, 0.8, -1.6]
+    seed: [0.0, 0.9, -1.8]
   - number: 3
     joints: [RR_hip_joint, RR_upper_joint, RR_lower_joint]
     foot_link: RR_toe
     base_state: [-0.183, -0.132]
-    seed: [0.0, 0.8, -1.6]
+    seed: [0.0, 0.9, -1.8]
   - number: 4
     joints: [RL_hip_joint, RL_upper_joint, RL_lower_joint]
     foot_link: RL_toe
     base_state: [-0.183, 0.132]
-    seed: [0.0, 0.8, -1.6]
+    seed: [0.0, 0.9, -1.8]
 allowed_collisions: []

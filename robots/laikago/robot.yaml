@@ -1,36 +1,37 @@
 # Unitree Laikago from pybullet_data (laikago_toes_zup: z-up chassis, sphere toes).
 # 3-DOF legs, position-only feet. Base state and nominal height are the FK of the
-# standing pose hip 0, upper 0.67, lower -1.25 rad (the pose pybullet's laikago demos use),
-# rounded to millimetres; the torso is not centred between the feet (the chassis origin
-# is nearer the front hips), so the base state is not symmetric in x.
+# standing pose hip 0, upper 0.8, lower -1.5 rad, rounded to millimetres: a little more
+# crouched than pybullet's demo pose (0.67, -1.25), which leaves the legs nearly stretched
+# (0.16 m of reach); this one reaches 0.2 m, more than the report's 0.175 m step. The
+# chassis origin is nearer the front hips, so the base state is not symmetric in x.
 name: laikago
 urdf: pybullet_data://laikago/laikago_toes_zup.urdf
 torso_link: chassis
 foot_radius: 0.03          # toe sphere radius (m): cost-map window and foot sphere
-nominal_height: 0.356      # chassis origin above the ground when standing (m)
+nominal_height: 0.309      # chassis origin above the ground when standing (m)
 foot_orientation: false
 step_order: [3, 2, 4, 1]   # back right, front right, back left, front left
 limbs:
   - number: 1
     joints: [FL_hip_motor_2_chassis_joint, FL_upper_leg_2_hip_motor_joint, FL_lower_leg_2_upper_leg_joint]
     foot_link: toeFL
-    base_state: [0.077, 0.117]
-    seed: [0.0, 0.67, -1.25]
+    base_state: [0.095, 0.117]
+    seed: [0.0, 0.8, -1.5]
   - number: 2
     joints: [FR_hip_motor_2_chassis_joint, FR_upper_leg_2_hip_motor_joint, FR_lower_leg_2_upper_leg_joint]
     foot_link: toeFR
-    base_state: [0.077, -0.115]
-    seed: [0.0, 0.67, -1.25]
+    base_state: [0.095, -0.115]
+    seed: [0.0, 0.8, -1.5]
   - number: 3
     joints: [RR_hip_motor_2_chassis_joint, RR_upper_leg_2_hip_motor_joint, RR_lower_leg_2_upper_leg_joint]
     foot_link: toeRR
-    base_state: [-0.36, -0.115]
-    seed: [0.0, 0.67, -1.25]
+    base_state: [-0.342, -0.115]
+    seed: [0.0, 0.8, -1.5]
   - number: 4
     joints: [RL_hip_motor_2_chassis_joint, RL_upper_leg_2_hip_motor_joint, RL_lower_leg_2_upper_leg_joint]
     foot_link: toeRL
-    base_state: [-0.36, 0.117]
-    seed: [0.0, 0.67, -1.25]
+    base_state: [-0.342, 0.117]
+    seed: [0.0, 0.8, -1.5]
 # the chassis collision hull (chassis_vhacd_mod_zup.obj) spans the space the upper and
 # lower legs move in, so those pairs always overlap: they are not self-collisions
 allowed_collisions:
