@@ -36,7 +36,9 @@ def _app(cfg: DictConfig) -> dict | None:
         print(f"quadnav: error: {exc}", file=sys.stderr)
         sys.exit(2)
     status = row.get("status")
-    summary = f"quadnav: {row.get('world')}: {status}" + (f" ({row.get('message')})" if row.get("message") else "")
+    summary = f"quadnav: {row.get('world')}: {status}" + (
+        f" ({row.get('message')})" if row.get("message") else ""
+    )
     print(f"{summary} -> {out_dir}")
     if status != "ok" and not row.get("skipped") and not multirun:
         sys.exit(1)

@@ -13,12 +13,33 @@ from hydra.core.override_parser.overrides_parser import OverridesParser
 from hydra.errors import HydraException, OverrideParseException
 from omegaconf.errors import OmegaConfBaseException
 
-from quadnav.config import build, compose
+from quadnav.config import compose
 from quadnav.errors import QuadnavError
 
 # Flags the Hydra app takes that are not overrides (and the ones after which it only prints)
 _FLAGS = {"-m", "--multirun"}
-_INFO_FLAGS = {"--help", "-h", "--hydra-help", "--info", "-i", "--cfg", "-c", "--resolve", "--shell-completion", "-sc", "--version", "--config-dir", "-cd", "--config-name", "-cn", "--config-path", "-cp", "--experimental-rerun", "-p", "--package"}
+_INFO_FLAGS = {
+    "--help",
+    "-h",
+    "--hydra-help",
+    "--info",
+    "-i",
+    "--cfg",
+    "-c",
+    "--resolve",
+    "--shell-completion",
+    "-sc",
+    "--version",
+    "--config-dir",
+    "-cd",
+    "--config-name",
+    "-cn",
+    "--config-path",
+    "-cp",
+    "--experimental-rerun",
+    "-p",
+    "--package",
+}
 
 
 def check_overrides(argv: Sequence[str]) -> str | None:
@@ -69,10 +90,16 @@ def _compose_problem(overrides: list[str]) -> str | None:
 
 def _build_problem(cfg) -> str | None:
     """Build every pluggable stage once, so a bad _target_ or parameter fails here."""
+    from quadnav.collision.base import CollisionChecker
+    from quadnav.config import check_target
     from quadnav.pipeline import build_components
+    from quadnav.robot.model import RobotModel
 
     try:
         build_components(cfg)
+        # these two need a physics client and a world to build: check their class only
+        check_target(cfg.robot, RobotModel, "robot")
+        check_target(cfg.collision, CollisionChecker, "collision")
     except QuadnavError as exc:
         return _one_line(exc)
     return None

@@ -105,6 +105,30 @@ def overrides_of(cfg: DictConfig) -> list[str]:
     return list(HydraConfig.get().overrides.task) if HydraConfig.initialized() else []
 
 
+# result column -> (config group, key of its node in the config)
+_BACKEND_COLUMNS = {
+    "heightmap": ("heightmap", "heightmap"),
+    "costmap": ("costmap", "costmap"),
+    "planner_body": ("planner/body", "planner.body"),
+    "planner_steps": ("planner/steps", "planner.steps"),
+    "gait": ("gait", "gait"),
+    "collision": ("collision", "collision"),
+    "sim": ("sim", "sim"),
+}
+
+
+def backend_label(cfg: DictConfig, choices: dict[str, str], group: str, key: str) -> str | None:
+    """The option name of a group, or its ``_target_`` when the command line replaced it.
+
+    ``planner.body._target_=my_pkg.Planner`` keeps the option name ``astar`` in Hydra's
+    choices; labelling such a row ``astar`` would make it look like the built-in's.
+    """
+    overridden = any(o.lstrip("+~").startswith(f"{key}._target_=") for o in overrides_of(cfg))
+    if overridden or choices.get(group) is None:
+        return OmegaConf.select(cfg, f"{key}._target_")
+    return choices[group]
+
+
 def base_row(cfg: DictConfig) -> dict[str, Any]:
     """The row's identity columns: world, robot, seed, backends, provenance."""
     choices = choices_of(cfg)
@@ -113,15 +137,9 @@ def base_row(cfg: DictConfig) -> dict[str, Any]:
         world=choices.get("world", cfg.world.get("name")),
         robot=choices.get("robot", cfg.robot.get("name")),
         seed=int(cfg.seed),
-        heightmap=choices.get("heightmap"),
-        costmap=choices.get("costmap"),
-        planner_body=choices.get("planner/body"),
-        planner_steps=choices.get("planner/steps"),
-        gait=choices.get("gait"),
-        collision=choices.get("collision"),
-        sim=choices.get("sim"),
         status="running",
     )
+    row.update({col: backend_label(cfg, choices, g, k) for col, (g, k) in _BACKEND_COLUMNS.items()})
     row.update(provenance(choices=choices, overrides=overrides_of(cfg), seed=int(cfg.seed)))
     return row
 
@@ -136,8 +154,14 @@ def run(cfg: DictConfig, out_dir: str | Path, skip_complete: bool = True) -> dic
     """
     out_dir = Path(out_dir)
     if skip_complete and is_complete(out_dir):
+        done = read_result(out_dir / "result.json")
+        if sorted(done.get("overrides") or []) != sorted(overrides_of(cfg)):
+            raise ConfigError(
+                f"the run directory {out_dir} already holds a finished run with other overrides "
+                f"({' '.join(done.get('overrides') or []) or 'none'}); choose another directory"
+            )
         log.info("%s: complete result.json found, skipping", out_dir)
-        return read_result(out_dir / "result.json") | {"skipped": True}
+        return done | {"skipped": True}
     out_dir.mkdir(parents=True, exist_ok=True)
     row = base_row(cfg)
     state = RunState()
@@ -172,7 +196,9 @@ def run(cfg: DictConfig, out_dir: str | Path, skip_complete: bool = True) -> dic
     return row
 
 
-def _run_stage(stage: str, cfg, parts: Components, state: RunState, row: dict, rng, out_dir: Path) -> None:
+def _run_stage(
+    stage: str, cfg, parts: Components, state: RunState, row: dict, rng, out_dir: Path
+) -> None:
     if stage == "world":
         state.world = parts.world.build()
     elif stage == "robot":
@@ -190,12 +216,18 @@ def _run_stage(stage: str, cfg, parts: Components, state: RunState, row: dict, r
             pickles.dump(getattr(state.maps, name), out_dir / "maps" / f"{name}.pkl", kind=name)
     elif stage == "body":
         world, robot = state.world, state.robot
-        path = parts.body.plan(state.maps, world.region, robot.spec.base_state, world.start, world.goal)
+        path = parts.body.plan(
+            state.maps, world.region, robot.spec.base_state, world.start, world.goal
+        )
         state.body_path = path
-        row.update(hl_search_s=path.search_s, hl_expansions=path.expansions, path_length_m=path.length_m)
+        row.update(
+            hl_search_s=path.search_s, hl_expansions=path.expansions, path_length_m=path.length_m
+        )
     elif stage == "steps":
         world, robot = state.world, state.robot
-        steps = parts.steps.plan(state.maps, state.body_path, robot.spec, robot.reach, world.start, world.goal)
+        steps = parts.steps.plan(
+            state.maps, state.body_path, robot.spec, robot.reach, world.start, world.goal
+        )
         state.footsteps = steps
         row.update(
             step_search_s=steps.search_s,
@@ -204,7 +236,9 @@ def _run_stage(stage: str, cfg, parts: Components, state: RunState, row: dict, r
             step_min_stability_margin_m=steps.min_stability_margin_m,
         )
     elif stage == "motion":
-        collision = build(cfg.collision, CollisionChecker, "collision", robot=state.robot, world=state.world)
+        collision = build(
+            cfg.collision, CollisionChecker, "collision", robot=state.robot, world=state.world
+        )
         try:
             t0 = time.perf_counter()
             motion = parts.gait.run(state.footsteps, state.maps, state.robot, collision)

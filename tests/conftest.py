@@ -26,7 +26,9 @@ def cfg_factory(tmp_path):
     GlobalHydra.instance().clear()
 
 
-def run_cli(*args: str, cwd: Path | None = None, timeout: float = 600, module: str = "quadnav") -> subprocess.CompletedProcess:
+def run_cli(
+    *args: str, cwd: Path | None = None, timeout: float = 600, module: str = "quadnav"
+) -> subprocess.CompletedProcess:
     """Run ``python -m quadnav ARGS`` (or another module) the way a user would."""
     env = {**os.environ, "PYTHONPATH": str(REPO), "OMP_NUM_THREADS": "1", "HYDRA_FULL_ERROR": "0"}
     return subprocess.run(

@@ -1,4 +1,4 @@
-"""Every option file of every config group composes and builds (a broken YAML or a moved class fails here)."""
+"""Every option file of every config group composes and builds (a broken YAML fails here)."""
 
 from __future__ import annotations
 
@@ -63,10 +63,21 @@ def test_every_yaml_file_is_an_option():
 def test_build_rejects_a_class_of_the_wrong_base(cfg_factory):
     cfg = cfg_factory()
     with pytest.raises(ConfigError, match=r"planner/body: _target_=quadnav.maps.grid_map.GridMap"):
-        build({"_target_": "quadnav.maps.grid_map.GridMap", "data": [[0, 0], [0, 0]], "origin": [0, 0], "resolution": 1}, BodyPlanner, "planner/body")
+        build(
+            {
+                "_target_": "quadnav.maps.grid_map.GridMap",
+                "data": [[0, 0], [0, 0]],
+                "origin": [0, 0],
+                "resolution": 1,
+            },
+            BodyPlanner,
+            "planner/body",
+        )
     assert cfg.seed == 0
 
 
 def test_build_names_a_missing_module():
-    with pytest.raises(ConfigError, match=r"planner/body: _target_=no_such_pkg.Planner: cannot import"):
+    with pytest.raises(
+        ConfigError, match=r"planner/body: _target_=no_such_pkg.Planner: cannot import"
+    ):
         build({"_target_": "no_such_pkg.Planner"}, BodyPlanner, "planner/body")

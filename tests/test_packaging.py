@@ -11,10 +11,11 @@ REPO = Path(__file__).resolve().parents[1]
 
 
 def test_every_package_is_listed_in_pyproject():
-    listed = set(tomllib.loads((REPO / "pyproject.toml").read_text())["tool"]["setuptools"]["packages"])
+    listed = set(
+        tomllib.loads((REPO / "pyproject.toml").read_text())["tool"]["setuptools"]["packages"]
+    )
     found = {
-        ".".join(p.parent.relative_to(REPO).parts)
-        for p in (REPO / "quadnav").rglob("__init__.py")
+        ".".join(p.parent.relative_to(REPO).parts) for p in (REPO / "quadnav").rglob("__init__.py")
     }
     assert found <= listed, f"add to [tool.setuptools] packages: {sorted(found - listed)}"
 
@@ -38,13 +39,27 @@ def test_wheel_ships_conf_and_finds_it_from_another_directory(tmp_path):
 
     target = tmp_path / "site"
     subprocess.run(
-        [sys.executable, "-m", "pip", "install", "-q", "--no-deps", "--target", str(target), str(REPO)],
+        [
+            sys.executable,
+            "-m",
+            "pip",
+            "install",
+            "-q",
+            "--no-deps",
+            "--target",
+            str(target),
+            str(REPO),
+        ],
         check=True,
         capture_output=True,
         timeout=300,
     )
     out = subprocess.run(
-        [sys.executable, "-c", "from quadnav import paths; print(paths.CONF_DIR); print(paths.ROBOTS_DIR)"],
+        [
+            sys.executable,
+            "-c",
+            "from quadnav import paths; print(paths.CONF_DIR); print(paths.ROBOTS_DIR)",
+        ],
         cwd=tmp_path,
         env={"PYTHONPATH": str(target), "PATH": "/usr/bin:/bin"},
         capture_output=True,

@@ -119,6 +119,8 @@ class SceneChecker(CollisionChecker):
         self.obj_link = np.array([i for i, _ in self.objects])
         self.obj_local = np.array([s.origin for _, s in self.objects])
         self.obj_radius = np.array([s.bounding_radius for _, s in self.objects])
+        # bounding-sphere centres in the object frames (a hull piece's is off its origin)
+        self.obj_centre = np.array([[*s.bounding_centre, 1.0] for _, s in self.objects])
         by_link: dict[int, list[int]] = {}
         for k, link in enumerate(self.obj_link):
             by_link.setdefault(int(link), []).append(k)
@@ -169,7 +171,7 @@ class SceneChecker(CollisionChecker):
     def check(self, torso: np.ndarray, q: np.ndarray, stance: np.ndarray) -> CollisionReport:
         stance = np.asarray(stance, dtype=bool).reshape(4)
         poses = self.object_poses(torso, q)
-        centres = poses[:, :3, 3]
+        centres = (poses @ self.obj_centre[:, :, None])[:, :3, 0]
         # self broad phase: bounding spheres
         a, b = self.obj_pairs[:, 0], self.obj_pairs[:, 1]
         gap = (

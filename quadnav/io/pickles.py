@@ -24,7 +24,21 @@ SCHEMA_VERSION = 1
 _ALLOWED_MODULE_PREFIXES = ("quadnav.",)
 _ALLOWED = {
     ("builtins", name)
-    for name in ("dict", "list", "tuple", "set", "frozenset", "float", "int", "str", "bool", "complex", "bytes", "slice", "range")
+    for name in (
+        "dict",
+        "list",
+        "tuple",
+        "set",
+        "frozenset",
+        "float",
+        "int",
+        "str",
+        "bool",
+        "complex",
+        "bytes",
+        "slice",
+        "range",
+    )
 } | {
     ("numpy", "ndarray"),
     ("numpy", "dtype"),
@@ -52,9 +66,13 @@ class _SafeUnpickler(pickle.Unpickler):
         if module.startswith(_ALLOWED_MODULE_PREFIXES):
             # only quadnav's value objects (dataclasses): never a function a pickle could call
             obj = super().find_class(module, name)
-            if isinstance(obj, type) and (dataclasses.is_dataclass(obj) or issubclass(obj, enum.Enum)):
+            if isinstance(obj, type) and (
+                dataclasses.is_dataclass(obj) or issubclass(obj, enum.Enum)
+            ):
                 return obj
-        raise pickle.UnpicklingError(f"refusing to load {module}.{name}: not a numpy or quadnav type")
+        raise pickle.UnpicklingError(
+            f"refusing to load {module}.{name}: not a numpy or quadnav type"
+        )
 
 
 def dump(value: Any, path: str | Path, kind: str) -> Path:
@@ -63,13 +81,17 @@ def dump(value: Any, path: str | Path, kind: str) -> Path:
     path.parent.mkdir(parents=True, exist_ok=True)
     tmp = path.with_suffix(path.suffix + ".tmp")
     with open(tmp, "wb") as f:
-        pickle.dump({"schema_version": SCHEMA_VERSION, "kind": kind, "value": value}, f, protocol=pickle.HIGHEST_PROTOCOL)
+        pickle.dump(
+            {"schema_version": SCHEMA_VERSION, "kind": kind, "value": value},
+            f,
+            protocol=pickle.HIGHEST_PROTOCOL,
+        )
     os.replace(tmp, path)
     return path
 
 
 def load(path: str | Path, kind: str | None = None) -> Any:
-    """Load a quadnav pickle; raises InputError if it is missing, corrupt, foreign or of another kind."""
+    """Load a quadnav pickle; InputError if it is missing, corrupt, foreign or another kind."""
     path = Path(path)
     try:
         raw = path.read_bytes()
@@ -80,11 +102,15 @@ def load(path: str | Path, kind: str | None = None) -> Any:
     except pickle.UnpicklingError as exc:
         raise InputError(f"{path}: {exc}") from exc
     except Exception as exc:
-        raise InputError(f"{path}: not a readable quadnav pickle ({type(exc).__name__}: {exc})") from exc
+        raise InputError(
+            f"{path}: not a readable quadnav pickle ({type(exc).__name__}: {exc})"
+        ) from exc
     if not isinstance(envelope, dict) or "schema_version" not in envelope:
         raise InputError(f"{path}: not a quadnav pickle (no schema_version)")
     if envelope["schema_version"] != SCHEMA_VERSION:
-        raise InputError(f"{path}: schema_version {envelope['schema_version']} is not {SCHEMA_VERSION}")
+        raise InputError(
+            f"{path}: schema_version {envelope['schema_version']} is not {SCHEMA_VERSION}"
+        )
     if kind is not None and envelope.get("kind") != kind:
         raise InputError(f"{path}: holds a {envelope.get('kind')!r}, expected {kind!r}")
     return envelope["value"]

@@ -48,7 +48,15 @@ RESULT_COLUMNS: tuple[str, ...] = (
     "motion_duration_s",
 )
 
-STATUSES = ("ok", "invalid_start", "invalid_goal", "no_body_path", "no_step_plan", "timeout", "error")
+STATUSES = (
+    "ok",
+    "invalid_start",
+    "invalid_goal",
+    "no_body_path",
+    "no_step_plan",
+    "timeout",
+    "error",
+)
 
 
 def empty_row() -> dict[str, Any]:
@@ -77,7 +85,9 @@ def write_result(out_dir: str | Path, row: dict[str, Any], complete: bool = True
     out_dir.mkdir(parents=True, exist_ok=True)
     path = out_dir / RESULT_FILE
     tmp = out_dir / (RESULT_FILE + ".tmp")
-    tmp.write_text(json.dumps(_jsonable({**row, "complete": complete}), indent=2, sort_keys=False) + "\n")
+    tmp.write_text(
+        json.dumps(_jsonable({**row, "complete": complete}), indent=2, sort_keys=False) + "\n"
+    )
     os.replace(tmp, path)
     return path
 

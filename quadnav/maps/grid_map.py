@@ -60,7 +60,9 @@ class GridMap:
         shape = (ny, nx, len(layers)) if layers else (ny, nx)
         return cls(np.full(shape, fill, dtype=dtype), (xmin, ymin), resolution, layers, name)
 
-    def with_data(self, data: np.ndarray, name: str | None = None, layers: tuple[str, ...] | None = None) -> GridMap:
+    def with_data(
+        self, data: np.ndarray, name: str | None = None, layers: tuple[str, ...] | None = None
+    ) -> GridMap:
         """A map on the same grid with other values."""
         return GridMap(
             data,
@@ -101,7 +103,9 @@ class GridMap:
         x, y = np.asarray(x), np.asarray(y)
         return (x >= xmin - h) & (x <= xmax + h) & (y >= ymin - h) & (y <= ymax + h)
 
-    def world_to_cell(self, x: np.ndarray | float, y: np.ndarray | float) -> tuple[np.ndarray, np.ndarray]:
+    def world_to_cell(
+        self, x: np.ndarray | float, y: np.ndarray | float
+    ) -> tuple[np.ndarray, np.ndarray]:
         """Indices (ix, iy) of the cell nearest to (x, y); raises OutOfBounds outside."""
         self._check_inside(x, y)
         ix = np.rint((np.asarray(x) - self.origin[0]) / self.resolution).astype(np.int64)
@@ -109,7 +113,9 @@ class GridMap:
         ny, nx = self.shape
         return np.clip(ix, 0, nx - 1), np.clip(iy, 0, ny - 1)
 
-    def cell_to_world(self, ix: np.ndarray | int, iy: np.ndarray | int) -> tuple[np.ndarray, np.ndarray]:
+    def cell_to_world(
+        self, ix: np.ndarray | int, iy: np.ndarray | int
+    ) -> tuple[np.ndarray, np.ndarray]:
         return (
             self.origin[0] + np.asarray(ix) * self.resolution,
             self.origin[1] + np.asarray(iy) * self.resolution,
@@ -120,7 +126,13 @@ class GridMap:
         """One named layer as a 2-D map."""
         if name not in self.layers:
             raise KeyError(f"map {self.name!r} has no layer {name!r}; it has {self.layers}")
-        return GridMap(self.data[..., self.layers.index(name)], self.origin, self.resolution, (), f"{self.name}.{name}")
+        return GridMap(
+            self.data[..., self.layers.index(name)],
+            self.origin,
+            self.resolution,
+            (),
+            f"{self.name}.{name}",
+        )
 
     def value_at(
         self,

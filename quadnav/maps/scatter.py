@@ -22,7 +22,9 @@ class ScatterList:
     def __post_init__(self) -> None:
         pts = np.asarray(self.points, dtype=np.float64).reshape(-1, 4)
         object.__setattr__(self, "points", pts)
-        object.__setattr__(self, "tree", cKDTree(pts[:, :2]) if len(pts) else cKDTree(np.zeros((0, 2))))
+        object.__setattr__(
+            self, "tree", cKDTree(pts[:, :2]) if len(pts) else cKDTree(np.zeros((0, 2)))
+        )
 
     def __len__(self) -> int:
         return len(self.points)
@@ -41,7 +43,9 @@ class ScatterList:
 
     def within(self, xy: np.ndarray, radius: float) -> np.ndarray:
         """Indices of the footholds within ``radius`` of the point ``xy`` (sorted)."""
-        return np.asarray(sorted(self.tree.query_ball_point(np.asarray(xy, float), radius)), dtype=np.int64)
+        return np.asarray(
+            sorted(self.tree.query_ball_point(np.asarray(xy, float), radius)), dtype=np.int64
+        )
 
     def nearest(self, xy: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """(distance, index) of the foothold nearest to each point of ``xy`` (``(2,)`` or ``(n, 2)``)."""
@@ -65,7 +69,9 @@ class ScatterList:
     __hash__ = None  # type: ignore[assignment]
 
 
-def build_scatter(height: GridMap, cost: GridMap, granularity: float = 0.1, max_cost: float = 0.9) -> ScatterList:
+def build_scatter(
+    height: GridMap, cost: GridMap, granularity: float = 0.1, max_cost: float = 0.9
+) -> ScatterList:
     """Footholds on a ``granularity`` grid over the map, leaving out unknown height and cost above ``max_cost``.
 
     The grid starts at the map's origin, so footholds sit on cell centres when the

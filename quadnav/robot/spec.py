@@ -32,7 +32,9 @@ class RobotSpec:
     nominal_height: float  # torso height above the ground in the base state (m)
     step_order: tuple[int, ...] = (3, 2, 4, 1)
     foot_orientation: bool = False  # True when a foot's orientation can be commanded (7-DOF limbs)
-    allowed_collisions: tuple[tuple[str, str], ...] = ()  # link pairs never reported as self-collision
+    allowed_collisions: tuple[
+        tuple[str, str], ...
+    ] = ()  # link pairs never reported as self-collision
     torso_link: str = "base_link"
     source: Path | None = None  # the YAML it came from, for error messages
 

@@ -29,15 +29,22 @@ class Shape:
     mesh: trimesh.Trimesh | None = None  # convex hull in the shape frame, for "mesh"
 
     @property
+    def bounding_centre(self) -> np.ndarray:
+        """Centre (shape frame) of the enclosing sphere ``bounding_radius``."""
+        if self.kind == "mesh" and self.mesh is not None:
+            return np.asarray(self.mesh.bounds).mean(axis=0)
+        return np.zeros(3)
+
+    @property
     def bounding_radius(self) -> float:
-        """Radius of a sphere about the shape origin that encloses the shape."""
+        """Radius of a sphere about ``bounding_centre`` that encloses the shape."""
         if self.kind == "sphere":
             return self.size[0]
         if self.kind == "box":
             return 0.5 * float(np.linalg.norm(self.size))
         if self.kind == "cylinder":
             return float(np.hypot(self.size[0], 0.5 * self.size[1]))
-        return float(np.max(np.linalg.norm(self.mesh.vertices, axis=1)))
+        return float(np.max(np.linalg.norm(self.mesh.vertices - self.bounding_centre, axis=1)))
 
 
 @dataclass(eq=False)
