@@ -233,7 +233,9 @@ def test_plugins_selected_both_ways_run_and_appear_in_the_report(tmp_path, capsy
     table = capsys.readouterr().out
     lines = [line for line in table.splitlines() if line.startswith("| ")]
     assert "| astar |" in table and "| weighted_astar |" in table
-    assert len(lines) == 2 + 2  # header, rule, and the two planners (the _target_ run is astar's)
+    # the _target_ run is labelled by its class, not by the option file it replaced
+    assert "| quadnav_plugins.WeightedAStarBodyPlanner |" in table
+    assert len(lines) == 2 + 3  # header, rule, and the three planners
 
 
 BAD = {

@@ -1,7 +1,7 @@
 # The report's statically stable crawl (section 2.6): torso shift, then swing, per step.
 _target_: quadnav.gait.crawl.CrawlGait
 rate_hz: 100                 # control rate (ticks per second of motion)
-step_height: 0.12            # swing apex above the chord between the footholds (m)
+step_height: null            # swing apex above the chord between the footholds (m); null = the robot's step_height (robosimian: the report's 0.12)
 swing_duration_s: 1.0        # time a foot is in the air (s)
 shift_speed: 0.25            # mean torso speed during a shift (m/s)
 shift_min_duration_s: 0.4    # shortest torso shift (s)

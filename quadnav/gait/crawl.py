@@ -95,7 +95,7 @@ class CrawlGait(Gait):
     def __init__(
         self,
         rate_hz: float = 100.0,
-        step_height: float = 0.12,
+        step_height: float | None = None,
         swing_duration_s: float = 1.0,
         shift_speed: float = 0.25,
         shift_min_duration_s: float = 0.4,
@@ -124,7 +124,7 @@ class CrawlGait(Gait):
             if not (isinstance(value, int | float) and math.isfinite(value) and value > 0):
                 raise ConfigError(f"gait.{key}={value}: must be a number > 0")
         nonneg = {
-            "step_height": step_height,
+            "step_height": 0.0 if step_height is None else step_height,  # None: the robot's
             "support_margin": support_margin,
             "swing_clearance": swing_clearance,
             "max_step_height": max_step_height,
@@ -141,7 +141,8 @@ class CrawlGait(Gait):
         if com not in COM_CHOICES:
             raise ConfigError(f"gait.com={com}: must be one of {', '.join(COM_CHOICES)}")
         self.dt = 1.0 / float(rate_hz)
-        self.step_height = float(step_height)
+        # None: the robot's RobotSpec.step_height (robosimian: the report's 0.12 m)
+        self.step_height = None if step_height is None else float(step_height)
         self.swing_duration_s = float(swing_duration_s)
         self.shift_speed = float(shift_speed)
         self.shift_min_duration_s = float(shift_min_duration_s)
@@ -232,6 +233,7 @@ class CrawlGait(Gait):
         """
         spec = robot.spec
         nominal_h = float(spec.nominal_height)
+        apex = self.step_height if self.step_height is not None else float(spec.step_height)
         q_nominal = np.asarray(robot.nominal_q(), dtype=np.float64)
         uprights = self._uprights(robot, q_nominal)
         flags: list[str] = []
@@ -266,7 +268,7 @@ class CrawlGait(Gait):
                 continue
             after = plan.stances[k]
             land = self._foot_quat(maps, after[leg - 1], float(point.rpy[2]), uprights[leg - 1])
-            swing = self._swing(state["torso"], before, after, leg, quats, land, k, maps)
+            swing = self._swing(state["torso"], before, after, leg, quats, land, k, maps, apex)
             self._execute(swing, robot, collision, spec, state, track, cspace_log)
             quats = quats.copy()
             quats[leg - 1] = land
@@ -318,16 +320,14 @@ class CrawlGait(Gait):
             kind="shift",
         )
 
-    def _swing(self, torso, before, after, leg, quats, land, step, maps) -> Segment:
+    def _swing(self, torso, before, after, leg, quats, land, step, maps, apex) -> Segment:
         n = max(2, int(math.ceil(self.swing_duration_s / self.dt)) + 1)
         t = smooth_profile(np.linspace(0.0, 1.0, n))[1:]
         p0, pf = before[leg - 1], after[leg - 1]
         chord = p0[None, :2] + t[:, None] * (pf[:2] - p0[:2])[None]
         ground = maps.height.value_at(chord[:, 0], chord[:, 1], outside=np.nan)
         ground = np.where(np.isfinite(ground), ground, -np.inf)
-        h = clearance_height(
-            p0, pf, self.step_height, ground, t, self.swing_clearance, self.max_step_height
-        )
+        h = clearance_height(p0, pf, apex, ground, t, self.swing_clearance, self.max_step_height)
         arc = swing_arc(p0, pf, h, t)
         m = len(t)
         feet = np.broadcast_to(before, (m, 4, 3)).copy()

@@ -257,7 +257,8 @@ class PointCloudHeightMapper(HeightMapper):
             what = f"heightmap.path={self.path}"
         else:
             points, n_views = self.camera_points(world, rng)
-            what = f"the depth camera ({n_views} views, layout={self.layout})"
+            layout = "heightmap.views" if self.views else f"layout={self.layout}"
+            what = f"the depth camera ({n_views} views, {layout})"
         heights, counts = bin_points(points, grid, self.reduce, self.percentile, self.min_points)
         observed = np.isfinite(heights)
         if not observed.any():

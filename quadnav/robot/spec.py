@@ -37,6 +37,16 @@ class RobotSpec:
     ] = ()  # link pairs never reported as self-collision
     torso_link: str = "base_link"
     source: Path | None = None  # the YAML it came from, for error messages
+    # Robot-scaled defaults of the planners and the gait (their config's ``null``). A spec
+    # without them gets robosimian's (the report's) values scaled by size: see _scaled.
+    step_length: float | None = None  # the step planner's dL (m); robosimian: the report's 0.175
+    stability_target: float | None = None  # support margin that costs nothing (m); robosimian 0.25
+    step_height: float | None = None  # the crawl's swing apex above the chord (m); robosimian 0.12
+
+    def __post_init__(self) -> None:
+        for key, value in _scaled(self).items():
+            if getattr(self, key) is None:
+                object.__setattr__(self, key, value)
 
     @property
     def base_state(self) -> np.ndarray:
@@ -46,6 +56,34 @@ class RobotSpec:
     @property
     def foot_links(self) -> tuple[str, ...]:
         return tuple(limb.foot_link for limb in self.limbs)
+
+
+def square_stance_margin(base_state: np.ndarray) -> float:
+    """The smallest support-triangle centroid margin of the base state (m), over the 4 swings.
+
+    The centroid's distance to a triangle's nearest edge is ``2 area / (3 longest edge)``;
+    about 0.30 m for robosimian's 1.34 x 1.22 m stance.
+    """
+    b = np.asarray(base_state, dtype=np.float64)
+    out = []
+    for swing in range(4):
+        p, q, r = b[[k for k in range(4) if k != swing]]
+        area2 = abs((q[0] - p[0]) * (r[1] - p[1]) - (q[1] - p[1]) * (r[0] - p[0]))
+        longest = max(np.hypot(*(q - p)), np.hypot(*(r - p)), np.hypot(*(r - q)))
+        out.append(area2 / (3.0 * longest) if longest > 0 else 0.0)
+    return float(min(out))
+
+
+def _scaled(spec: RobotSpec) -> dict[str, float]:
+    """Robosimian's values (the report's) scaled to another robot, for specs that omit them:
+    dL and the swing apex by the nominal height (0.175 and 0.12 at 0.65 m), the stability
+    target by the base state's support margin (0.25 of robosimian's 0.30)."""
+    h = float(spec.nominal_height)
+    return {
+        "step_length": 0.175 / 0.65 * h,
+        "stability_target": 0.25 / 0.30 * square_stance_margin(spec.base_state),
+        "step_height": 0.12 / 0.65 * h,
+    }
 
 
 @dataclass(frozen=True, eq=False)

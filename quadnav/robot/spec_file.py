@@ -12,6 +12,9 @@ A spec file looks like::
       - {number: 1, joints: [...], foot_link: limb1_foot, base_state: [0.67, 0.61], seed: [...]}
     allowed_collisions: [[link_a, link_b]]
     joint_limits: {joint_name: [lower, upper]}   # for URDF joints without limits (continuous)
+    step_length: 0.175             # optional robot-scaled defaults (m) of the planner/gait configs'
+    stability_target: 0.25         # nulls: dL, the step planner's margin target, the swing apex;
+    step_height: 0.12              # missing ones are robosimian's scaled to the robot (spec.py)
 
 Every problem is an ``InputError`` naming the file and the key.
 """
@@ -31,6 +34,8 @@ from quadnav.robot.spec import LimbSpec, RobotSpec
 from quadnav.robot.urdf import MOVABLE, Urdf, read_urdf
 
 PYBULLET_DATA = "pybullet_data://"
+# optional lengths (m) the planner and gait configs take when theirs are null
+SCALE_KEYS = ("step_length", "stability_target", "step_height")
 
 
 @dataclass(eq=False)
@@ -194,6 +199,8 @@ def load_robot_file(spec: str | Path) -> RobotFile:
         allowed_collisions=tuple(allowed),
         torso_link=torso,
         source=file,
+        # robot-scaled planner and gait defaults; missing: scaled from robosimian's (spec.py)
+        **{k: _number(raw, k, file) for k in SCALE_KEYS if raw.get(k) is not None},
     )
     digest = hashlib.sha1(text.encode() + urdf_path.read_bytes()).hexdigest()[:16]
     return RobotFile(

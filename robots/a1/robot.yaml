@@ -9,6 +9,10 @@ foot_radius: 0.02          # toe sphere radius (m): cost-map window and foot sph
 nominal_height: 0.269      # trunk origin above the ground when standing (m)
 foot_orientation: false
 step_order: [3, 2, 4, 1]   # back right, front right, back left, front left
+# robot-scaled defaults of the planner/gait configs' nulls (robosimian's, scaled to this size)
+step_length: 0.08          # step planner dL (m): half the 0.16 m foot reach
+stability_target: 0.06     # step planner: margins above this cost nothing (m); the base state's is 0.071
+step_height: 0.05          # crawl swing apex above the chord (m): ~0.12 x 0.269/0.65
 limbs:
   - number: 1
     joints: [FL_hip_joint, FL_upper_joint, FL_lower_joint]

@@ -224,6 +224,10 @@ def robot_yaml() -> str:
         f"nominal_height: {NOMINAL_HEIGHT:g}   # torso centre above the ground, base state (m)",
         "foot_orientation: true         # 7-DOF limbs: foot position and orientation commanded",
         "step_order: [3, 2, 4, 1]       # back right, front right, back left, front left",
+        "# robot-scaled defaults of the planner/gait configs' nulls: the report's numbers",
+        "step_length: 0.175             # step planner dL (m)",
+        "stability_target: 0.25         # step planner: margins above this cost nothing (m)",
+        "step_height: 0.12              # crawl swing apex above the chord (m)",
         "limbs:",
     ]
     for number, (sx, sy) in LIMBS.items():

@@ -6,6 +6,10 @@ foot_radius: 0.05   # end-effector radius (m): cost window, foot sphere
 nominal_height: 0.65   # torso centre above the ground, base state (m)
 foot_orientation: true         # 7-DOF limbs: foot position and orientation commanded
 step_order: [3, 2, 4, 1]       # back right, front right, back left, front left
+# robot-scaled defaults of the planner/gait configs' nulls: the report's numbers
+step_length: 0.175             # step planner dL (m)
+stability_target: 0.25         # step planner: margins above this cost nothing (m)
+step_height: 0.12              # crawl swing apex above the chord (m)
 limbs:
   - number: 1
     joints: [limb1_shoulder_yaw, limb1_shoulder_pitch, limb1_upper_roll, limb1_elbow, limb1_lower_roll, limb1_wrist_pitch, limb1_wrist_yaw]

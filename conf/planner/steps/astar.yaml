@@ -5,14 +5,14 @@
 # (X along, Y across the desired torso heading); heuristic (Algorithm 7 shape) on the estimated torso:
 #   w_h' sqrt(h_wx rem^2 + h_wyaw dyaw^2), rem = body path left (or h_wx dx^2 + h_wy dy^2 to the goal: heuristic=report)
 _target_: quadnav.planning.steps.astar.AStarStepPlanner
-dl: 0.175                # step distance dL along the body path (metres; report: 0.175)
+dl: null                 # step distance dL along the body path (metres); null = the robot's step_length (robots/<name>/robot.yaml; robosimian: the report's 0.175)
 phase_correction: true   # shift by dL (1 - m/4) for the m-th limb of a cycle so each foot steps dL (false: report's dL, steps settle at 8/5 dL)
 successor_radius: null   # candidate footholds within this of the desired one (metres); null = the robot's Reach.foot_radius
 w_x: 20.0                # parabola weight of the error along the desired torso heading (per m^2)
 w_y: 5.0                 # parabola weight of the error across it (per m^2): dodging sideways round a blocked foothold is cheaper than overshooting
 w_c: 1.0                 # weight of the foothold cost map (normalised 0..1)
 w_stability: 10.0        # weight of the support-margin hinge (per metre short of the target); 0 = the report
-stability_target_m: 0.25 # support margins at or above this cost nothing (metres; robosimian's square stance: 0.30)
+stability_target_m: null # support margins at or above this cost nothing (metres); null = the robot's stability_target (robosimian: 0.25, its square stance gives 0.30)
 stability_point: support_centroid  # torso position during a swing: support_centroid (where the crawl puts it) or torso (mean of the feet)
 w_h: 2.0                 # heuristic weight (per metre of path left): high enough that a good step lowers f (a fast, near-greedy search), low
                          # enough that overshooting the desired foothold does not pay (best overshoot ~ w_h / (8 w_x) m)

@@ -59,7 +59,12 @@ from quadnav.planning.body.base import BodyPath
 from quadnav.planning.steps.base import FootstepPlan, StepPlanner
 from quadnav.planning.steps.path_track import PathTrack
 from quadnav.planning.steps.stability import centroid_margin_moved, support_margin
-from quadnav.planning.steps.torso_estimate import base_state_feet, estimate_torso, wrap_angle
+from quadnav.planning.steps.torso_estimate import (
+    base_offset,
+    base_state_feet,
+    estimate_torso,
+    wrap_angle,
+)
 from quadnav.planning.steps.validity import move_is_valid
 from quadnav.robot.spec import Reach, RobotSpec
 from quadnav.world.world import Pose2
@@ -69,14 +74,14 @@ from quadnav.world.world import Pose2
 class AStarStepPlannerConfig:
     """The parameters of ``conf/planner/steps/astar.yaml`` (see there for each one's meaning)."""
 
-    dl: float = 0.175
+    dl: float | None = None  # None: the robot's step_length (robosimian: the report's 0.175)
     phase_correction: bool = True
     successor_radius: float | None = None
     w_x: float = 20.0
     w_y: float = 5.0
     w_c: float = 1.0
     w_stability: float = 10.0
-    stability_target_m: float = 0.25
+    stability_target_m: float | None = None  # None: the robot's stability_target (robosimian 0.25)
     stability_point: str = "support_centroid"
     w_h: float = 2.0
     heuristic: str = "path"
@@ -96,7 +101,12 @@ STABILITY_POINTS = ("support_centroid", "torso")
 HEURISTICS = ("path", "report")
 
 
-def stance_margin(feet_xy: np.ndarray, swing_leg: np.ndarray | int, point: str) -> np.ndarray:
+def stance_margin(
+    feet_xy: np.ndarray,
+    swing_leg: np.ndarray | int,
+    point: str,
+    base_state: np.ndarray | None = None,
+) -> np.ndarray:
     """Support margin of stances ``(..., 4, 2)`` for the swing of ``swing_leg``.
 
     ``point`` is where the torso is taken to be during the swing: ``torso`` the estimated
@@ -104,11 +114,12 @@ def stance_margin(feet_xy: np.ndarray, swing_leg: np.ndarray | int, point: str) 
     crawl that does not shift its torso has no margin), ``support_centroid`` the centroid of
     the three stance feet, where a crawl gait shifts the torso before it lifts a foot (the
     margin then measures how wide the support triangle is: about 0.3 m in robosimian's base
-    state, less when a foot is staggered or far to the side).
+    state, less when a foot is staggered or far to the side). ``base_state`` places the
+    estimated torso of a robot whose torso is not centred over its feet (``estimate_torso``).
     """
     f = np.asarray(feet_xy, dtype=np.float64)[..., :2]
     if point == "torso":
-        p = f.mean(axis=-2)
+        p = estimate_torso(f, base_state)[..., :2]
     else:
         swing = np.broadcast_to(np.asarray(swing_leg) - 1, f.shape[:-2])
         p = (
@@ -134,7 +145,6 @@ class AStarStepPlanner(StepPlanner):
                 raise ConfigError(f"planner.steps.{key}={getattr(c, key)}: {what}")
 
         positive = (
-            "dl",
             "goal_threshold",
             "max_height_diff_m",
             "max_start_snap_m",
@@ -152,7 +162,6 @@ class AStarStepPlanner(StepPlanner):
             "h_wx",
             "h_wy",
             "h_wyaw",
-            "stability_target_m",
         ):
             v = getattr(c, key)
             need(key, isinstance(v, int | float) and math.isfinite(v) and v >= 0, "must be >= 0")
@@ -167,6 +176,16 @@ class AStarStepPlanner(StepPlanner):
             c.stability_point in STABILITY_POINTS,
             f"must be one of {', '.join(STABILITY_POINTS)}",
         )
+
+        # robot-scaled lengths: null takes the robot's value (RobotSpec.step_length, ...)
+        def number(v) -> bool:
+            return isinstance(v, int | float) and math.isfinite(v)
+
+        if c.dl is not None:
+            need("dl", number(c.dl) and c.dl > 0, "must be > 0 (metres) or null for the robot's")
+        if c.stability_target_m is not None:
+            t = c.stability_target_m
+            need("stability_target_m", number(t) and t >= 0, "must be >= 0 (metres) or null")
         if c.successor_radius is not None:
             r = c.successor_radius
             need(
@@ -213,6 +232,14 @@ class AStarStepPlanner(StepPlanner):
             raise fail("the scatter list is empty: no foothold is cheap enough to stand on")
         base = robot.base_state
         base_l = base.tolist()
+        # the torso origin relative to the feet's mean (0 for a centred base state), torso frame
+        bcx, bcy = (-base.mean(axis=0)).tolist()
+        dl = float(c.dl) if c.dl is not None else float(robot.step_length)
+        target_m = (
+            float(c.stability_target_m)
+            if c.stability_target_m is not None
+            else float(robot.stability_target)
+        )
         pair = np.asarray(reach.pair_distance, dtype=np.float64)
         radius = (
             [float(c.successor_radius)] * 4
@@ -225,7 +252,7 @@ class AStarStepPlanner(StepPlanner):
         gx, gy, gyaw = (float(v) for v in goal)
         path_heuristic = c.heuristic == "path"
         w_h = c.w_h + (
-            self._expected_step_cost(scatter, track) * 4.0 / c.dl if c.h_step_cost else 0.0
+            self._expected_step_cost(scatter, track) * 4.0 / dl if c.h_step_cost else 0.0
         )
 
         def goal_err(tx: float, ty: float, tyaw: float) -> float:
@@ -270,7 +297,7 @@ class AStarStepPlanner(StepPlanner):
         parent: list[int] = [-1]
         g_of: list[float] = [0.0]
         best_g: dict[tuple[int, ...], float] = {keys[0]: 0.0}
-        t_start = estimate_torso(xy[idx0])
+        t_start = estimate_torso(xy[idx0], base)
         h0 = float(heuristic(t_start[None, 0], t_start[None, 1], t_start[None, 2])[0])
         heap: list[tuple[float, float, int]] = [(h0, h0, 0)]
         closed: set[tuple[int, ...]] = set()
@@ -289,9 +316,12 @@ class AStarStepPlanner(StepPlanner):
             (x0, y0), (x1, y1), (x2, y2), (x3, y3) = feet.tolist()
             sx, sy = x0 + x1 + x2 + x3, y0 + y1 + y2 + y3
             vx, vy = x0 - x3 + x1 - x2, y0 - y3 + y1 - y2
-            tx, ty, tyaw = 0.25 * sx, 0.25 * sy, math.atan2(vy, vx)
+            tyaw = math.atan2(vy, vx)
+            cy_, sy_ = math.cos(tyaw), math.sin(tyaw)
+            tx = 0.25 * sx + cy_ * bcx - sy_ * bcy
+            ty = 0.25 * sy + sy_ * bcx + cy_ * bcy
             if (not c.full_cycle_goal or m == 0) and goal_err(tx, ty, tyaw) < c.goal_threshold:
-                return self._result(nid, keys, parent, g_of, xy, scatter.xyz, expansions, t0)
+                return self._result(nid, keys, parent, g_of, xy, scatter.xyz, expansions, t0, base)
             if expansions >= c.max_expansions:
                 raise fail(
                     f"step search spent max_expansions={c.max_expansions} "
@@ -306,7 +336,7 @@ class AStarStepPlanner(StepPlanner):
             expansions += 1
 
             # desired foothold (Algorithm 6): base-state foot with the torso shifted along the path
-            shift = c.dl * (1.0 - m / 4.0) if c.phase_correction else c.dl
+            shift = dl * (1.0 - m / 4.0) if c.phase_correction else dl
             s_t = track.project((tx, ty))
             px, py, pyaw = track.pose_at(s_t + shift)
             bx, by = base_l[li]
@@ -341,15 +371,16 @@ class AStarStepPlanner(StepPlanner):
                 else:
                     new_feet = np.repeat(feet[None], len(cand), axis=0)
                     new_feet[:, li] = cxy
-                    margin = stance_margin(new_feet, next_leg, "torso")
-                step_cost = step_cost + c.w_stability * np.maximum(
-                    0.0, c.stability_target_m - margin
-                )
+                    margin = stance_margin(new_feet, next_leg, "torso", base)
+                step_cost = step_cost + c.w_stability * np.maximum(0.0, target_m - margin)
             # the estimated torso after the move, from the sums above (one foot changed)
             sg = yaw_sign[li]
+            nyaw = np.arctan2(vy + sg * (cxy[:, 1] - fy), vx + sg * (cxy[:, 0] - fx))
             ntx = 0.25 * (sx - fx + cxy[:, 0])
             nty = 0.25 * (sy - fy + cxy[:, 1])
-            nyaw = np.arctan2(vy + sg * (cxy[:, 1] - fy), vx + sg * (cxy[:, 0] - fx))
+            if bcx or bcy:  # an off-centre torso: the rotated base-state mean taken off
+                off = base_offset(base, nyaw)
+                ntx, nty = ntx - off[:, 0], nty - off[:, 1]
             g_new = g_of[nid] + step_cost
             h_new = heuristic(ntx, nty, nyaw, (s_t, tx, ty, track.tangent_at(s_t)))
             f_new = g_new + h_new
@@ -384,7 +415,7 @@ class AStarStepPlanner(StepPlanner):
         return self.cfg.w_c * median_c + (self.cfg.w_x + self.cfg.w_y) * g2
 
     # ---- result -----------------------------------------------------------------------------
-    def _result(self, nid, keys, parent, g_of, xy, xyz, expansions, t0) -> FootstepPlan:
+    def _result(self, nid, keys, parent, g_of, xy, xyz, expansions, t0, base) -> FootstepPlan:
         total_cost = g_of[nid]
         chain = []
         while nid >= 0:
@@ -397,7 +428,7 @@ class AStarStepPlanner(StepPlanner):
         # the margin of each stance the robot swings a limb from (the final stance swings none)
         stand = xy[indices[:-1]]
         margin = (
-            stance_margin(stand, legs, self.cfg.stability_point)
+            stance_margin(stand, legs, self.cfg.stability_point, base)
             if len(legs)
             else np.array([np.nan])
         )

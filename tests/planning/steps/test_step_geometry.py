@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from conftest import BASE, make_reach
+from step_fixtures import BASE, make_reach
 
 from quadnav.planning.steps.path_track import PathTrack
 from quadnav.planning.steps.stability import support_margin, triangle_margin

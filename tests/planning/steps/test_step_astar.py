@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from conftest import BASE, flat_maps, straight_path
+from step_fixtures import BASE, flat_maps, straight_path
 
 from quadnav.errors import ConfigError, StageFailure
 from quadnav.maps.scatter import build_scatter
@@ -35,7 +35,7 @@ def flat():
 
 @pytest.fixture(scope="module")
 def flat_plan(flat):
-    from conftest import make_reach, make_robot
+    from step_fixtures import make_reach, make_robot
 
     return AStarStepPlanner().plan(
         flat, straight_path(), make_robot(), make_reach(), (0.0, 0.0, 0.0), (4.0, 0.0, 0.0)
@@ -73,7 +73,7 @@ def test_flat_steps_are_about_dl(flat_plan):
 
 
 def test_flat_every_state_is_valid(flat_plan):
-    from conftest import make_reach
+    from step_fixtures import make_reach
 
     assert np.all(kinematically_valid(all_stances(flat_plan), make_reach().pair_distance))
 

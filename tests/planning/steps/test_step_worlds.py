@@ -100,7 +100,7 @@ def test_flat_world_steps_are_about_dl():
     lengths = np.linalg.norm(
         plan.targets[:, :2] - before[np.arange(plan.n_steps), plan.legs - 1, :2], axis=1
     )
-    dl = inputs.cfg.planner.steps.dl
+    dl = inputs.cfg.planner.steps.dl or inputs.robot.spec.step_length  # null: the robot's dL
     assert np.all(np.abs(lengths - dl) <= inputs.cfg.scatter.granularity), lengths
 
 
