@@ -3,7 +3,8 @@
     PYTHONPATH=. python benchmarks/bench_body.py [--seeds 5] [--worlds flat obstacle fractal]
 
 Builds each world's maps with the default height mapper and cost model, then plans with
-A* (defaults; with the report's heuristic alone; weighted, w_h = 1.5), OMPL RRTConnect
+A* (defaults, i.e. heuristic=auto; with each other heuristic: terrain, lattice, the report's
+alone; weighted, w_h = 1.5), OMPL RRTConnect
 (defaults) and
 OMPL RRTstar (1 s), each over several seeds (the A* is deterministic: its seeds repeat
 the plan for timing). The first line times a fixed Python loop, to tell a loaded machine
@@ -53,7 +54,9 @@ def world_maps(name: str):
 
 
 PLANNERS = {
-    "astar": lambda seed: AStarBodyPlanner(),
+    "astar": lambda seed: AStarBodyPlanner(),  # heuristic=auto
+    "astar-terrain-h": lambda seed: AStarBodyPlanner(heuristic="terrain"),
+    "astar-lattice-h": lambda seed: AStarBodyPlanner(heuristic="lattice"),
     "astar-report-h": lambda seed: AStarBodyPlanner(heuristic="report"),
     "astar-w_h=1.5": lambda seed: AStarBodyPlanner(w_h=1.5),  # weighted A*: bounded-suboptimal
     "ompl-RRTConnect": lambda seed: OmplBodyPlanner(seed=seed),

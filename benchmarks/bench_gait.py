@@ -7,7 +7,9 @@
 towards the goal (on the obstacle world along y = 5.2, over the edge of the low platform and
 clear of the tall boxes); ``--plan planner`` uses the body and step planners of the default
 config. ``--variants`` also runs the fractal world with the rotation optimiser and the
-configuration-space planner each on and off. Prints one line per run and a Markdown table.
+configuration-space planner each on and off. Prints one line per run and a Markdown table;
+``rtf`` is motion seconds per wall second, ``rtf_cpu`` per second of this process's CPU time
+(the same on an idle machine, steadier on a shared one).
 """
 
 from __future__ import annotations
@@ -89,9 +91,10 @@ def main() -> None:
                 robot=robot,
                 world=world,
             )
-            t0 = time.perf_counter()
+            t0, c0 = time.perf_counter(), time.process_time()
             motion = gait.run(plan, maps, robot, coll)
             wall = time.perf_counter() - t0
+            cpu = time.process_time() - c0  # this process's CPU time: robust to a busy machine
             coll.close()
             m = motion_metrics(motion, world.goal, 0.2)
             row = {
@@ -103,6 +106,8 @@ def main() -> None:
                 "motion_s": round(motion.duration_s, 2),
                 "wall_s": round(wall, 2),
                 "rtf": round(motion.duration_s / wall, 1),
+                "cpu_s": round(cpu, 2),
+                "rtf_cpu": round(motion.duration_s / cpu, 1),
                 "ms_per_tick": round(1e3 * wall / motion.n_ticks, 3),
                 "ik_failures": m["ik_failures"],
                 "self_collision_s": m["self_collision_s"],

@@ -201,6 +201,7 @@ def _run_stage(
 ) -> None:
     if stage == "world":
         state.world = parts.world.build()
+        row.update(world_start=list(state.world.start), world_goal=list(state.world.goal))
     elif stage == "robot":
         state.robot = build(cfg.robot, RobotModel, "robot")
     elif stage == "maps":

@@ -2,23 +2,27 @@
 robot=robosimian does, with the step planner's and the gait's robot-scaled defaults
 (dL, stability target, swing apex) taken from robots/<name>/robot.yaml.
 
-A short climb of the ramp world on a fine height map, so the three runs stay quick.
+A short climb of the ramp world (0.5 m of path), its maps at 5 cm and the crawl at 25 Hz,
+so the three runs stay quick.
 """
 
 from __future__ import annotations
 
+import numpy as np
 import pytest
 
 from quadnav import pipeline
 from quadnav.config import compose
+from quadnav.planning.steps.torso_estimate import base_state_feet, estimate_torso
 from quadnav.robot.spec_file import load_robot_file
 
 SHORT_RAMP = (
     "world=ramp",
     "world.region=[0.0,0.0,3.0,2.6]",
     "world.start=[1.0,1.3,0.0]",
-    "world.goal=[1.8,1.3,0.0]",
+    "world.goal=[1.5,1.3,0.0]",
     "heightmap.resolution=0.05",
+    "gait.rate_hz=25",
 )
 
 
@@ -31,10 +35,10 @@ def test_each_robot_climbs_the_ramp(robot, tmp_path):
     assert row["goal_reached"] is True, row["goal_err_m"]
     assert row["ik_failures"] == 0
     assert row["min_stability_margin_m"] > 0
-    # the robot's own dL: no step longer than it plus the foothold grid's spacing (0.8 m of
-    # path at robosimian's 0.175 m would be ~5 cycles for every robot)
+    # the robot's own dL: no step longer than it plus the foothold grid's spacing (0.5 m of
+    # path at robosimian's 0.175 m would be ~3 cycles for every robot)
     dl = load_robot_file(robot).spec.step_length
-    assert row["n_steps"] >= 4 * 0.8 / (dl + float(cfg.scatter.granularity))
+    assert row["n_steps"] >= 4 * 0.5 / (dl + float(cfg.scatter.granularity))
 
 
 def test_robot_scaled_defaults_keep_the_reports_numbers_for_robosimian():
@@ -43,3 +47,13 @@ def test_robot_scaled_defaults_keep_the_reports_numbers_for_robosimian():
     cfg = compose([])
     assert cfg.planner.steps.dl is None and cfg.planner.steps.stability_target_m is None
     assert cfg.gait.step_height is None
+
+
+def test_estimated_torso_of_an_off_centre_base_state_is_the_torso():
+    # laikago's base-state feet average 0.12 m behind its chassis origin: the torso a stance
+    # implies is the mean of the feet minus that offset rotated to the heading
+    base = load_robot_file("laikago").spec.base_state
+    poses = np.array([[1.0, 2.0, 0.0], [-0.5, 0.3, 1.2], [2.0, -1.0, -2.8]])
+    feet = base_state_feet(base, poses)
+    np.testing.assert_allclose(estimate_torso(feet, base), poses, atol=1e-12)
+    assert np.hypot(*(estimate_torso(feet)[0, :2] - poses[0, :2])) > 0.1  # the report's mean

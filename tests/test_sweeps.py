@@ -22,29 +22,6 @@ from quadnav.paths import CONF_DIR, REPO_ROOT
 FAST = ["stop_after=maps", "heightmap.resolution=0.1"]
 
 
-def _ready() -> str | None:
-    """Why the pipeline cannot run yet (stages still being written), or None."""
-    try:
-        from quadnav.config import compose
-        from quadnav.pipeline import run  # noqa: F401
-
-        compose(["world=ramp", *FAST])
-    except Exception as exc:  # an option file or stage module that does not exist yet
-        return f"pipeline not complete yet: {type(exc).__name__}: {str(exc).splitlines()[0]}"
-    return None
-
-
-needs_pipeline = pytest.mark.skipif(_ready() is not None, reason=str(_ready()))
-
-
-def _progress_override() -> list[str]:
-    """Register the progress callback from the command line unless conf/config.yaml does."""
-    conf = OmegaConf.load(CONF_DIR / "config.yaml")
-    if OmegaConf.select(conf, "hydra.callbacks.progress") is not None:
-        return []
-    return ["+hydra.callbacks.progress._target_=quadnav.progress.SweepProgress"]
-
-
 def quadnav(*args: str, timeout: float = 300) -> subprocess.CompletedProcess:
     env = {
         **os.environ,
@@ -66,7 +43,6 @@ def results(sweep: Path) -> dict[str, dict]:
     return {p.parent.name: json.loads(p.read_text()) for p in sorted(sweep.glob("*/result.json"))}
 
 
-@needs_pipeline
 @pytest.mark.slow
 def test_restarted_sweep_skips_completed_jobs(tmp_path):
     sweep = tmp_path / "sweep"
@@ -76,7 +52,6 @@ def test_restarted_sweep_skips_completed_jobs(tmp_path):
         "seed=0,1",
         *FAST,
         f"hydra.sweep.dir={sweep}",
-        *_progress_override(),
     ]
     first = quadnav(*cmd)
     assert first.returncode == 0, first.stderr[-3000:]
@@ -105,7 +80,6 @@ def test_restarted_sweep_skips_completed_jobs(tmp_path):
     assert "2 already complete" in second.stderr
 
 
-@needs_pipeline
 @pytest.mark.slow
 def test_submitit_local_runs_a_two_job_sweep(tmp_path):
     sweep = tmp_path / "sweep"
@@ -145,7 +119,6 @@ def _leaves(tree: dict, prefix=""):
             yield path
 
 
-@needs_pipeline
 @pytest.mark.parametrize(
     "name, worlds",
     [
@@ -161,7 +134,6 @@ def test_experiments_are_sweeps(name, worlds):
     assert cfg.hydra.sweep.dir == f"results/sweeps/{name}"
 
 
-@needs_pipeline
 def test_paper_code_sets_only_existing_keys():
     """Every parameter the experiment sets exists without it (none silently ignored)."""
     base = _compose()
@@ -178,7 +150,6 @@ def test_paper_code_sets_only_existing_keys():
     )
 
 
-@needs_pipeline
 def test_random_trials_draw_poses_from_the_seed():
     a, b = (
         _compose("experiment=random_trials", "world=fractal", "seed=3"),

@@ -5,14 +5,16 @@
 #   quadnav experiment=random_trials                        (20 trials per world type)
 #   quadnav experiment=random_trials 'seed=range(100)'      (100)
 # The table then gives, per world type, the success rate and each metric's mean and std.
-# Poses are drawn without looking at obstacles: a pose on a box is a trial that ends
-# invalid_start / invalid_goal, and counts as a failure, as it would for a user.
+# Poses stand clear of the world's obstacles (quadnav.trials); the obstacle world lays its
+# boxes out from the seed around them (world.layout=random, see quadnav.world.obstacle).
 trial:
   margin: 1.0                    # poses at least this far inside world.region (metres)
   min_distance: 3.0              # start and goal at least this far apart (metres)
+  clearance: 1.0                 # poses this far from every obstacle footprint: robosimian's feet lie 0.91 m from its centre, plus the 0.05 m foot (metres)
+  obstacle_layout: random        # world=obstacle places its boxes from the seed (fixed: the built-in layout)
 world:
-  start: ${trial_pose:start,${seed},${world.region},${trial.margin},${trial.min_distance}}
-  goal: ${trial_pose:goal,${seed},${world.region},${trial.margin},${trial.min_distance}}
+  start: ${trial_pose:start,${seed},${world.region},${trial.margin},${trial.min_distance},${trial.clearance}}
+  goal: ${trial_pose:goal,${seed},${world.region},${trial.margin},${trial.min_distance},${trial.clearance}}
 hydra:
   mode: MULTIRUN
   sweeper:

@@ -16,7 +16,7 @@ rotation:                    # the torso rotation optimiser (used when torso_rot
   max_tilt_rad: 0.35         # roll and pitch bound (rad)
   max_yaw_offset_rad: 0.35   # yaw bound around the stance's heading (rad)
   max_change_rad: 0.2        # largest change of roll, pitch or yaw from one torso waypoint to the next (rad)
-  vertical_range: 0.25       # vertical foot offset at which a limb counts as out of range (m)
+  vertical_range: null       # vertical foot offset at which a limb counts as out of range (m); null = the robot's vertical_range (robosimian 0.25)
   smoothness: 0.5            # weight of the squared change from the previous waypoint
 cspace_planner: ompl         # ompl | none: plan a colliding swing or shift in configuration space
 cspace:                      # the configuration-space planner (used when cspace_planner=ompl)

@@ -12,7 +12,9 @@ import numpy as np
 class CollisionReport:
     self_pairs: tuple[tuple[str, str], ...] = ()  # link pairs in self-collision
     env_links: tuple[str, ...] = ()  # links touching terrain or obstacles (stance feet excused)
-    min_env_distance: float = float("inf")  # signed: negative is penetration depth, where the backend can
+    min_env_distance: float = float(
+        "inf"
+    )  # signed: negative is penetration depth, where the backend can
     extras: dict = field(default_factory=dict)
 
     @property
@@ -41,6 +43,21 @@ class CollisionChecker(ABC):
 
     @abstractmethod
     def check(self, torso: np.ndarray, q: np.ndarray, stance: np.ndarray) -> CollisionReport: ...
+
+    def check_batch(
+        self, torsos: np.ndarray, qs: np.ndarray, stances: np.ndarray
+    ) -> tuple[np.ndarray, np.ndarray]:
+        """Verdicts of ``n`` configurations: ``(self_collision (n,), env_collision (n,))``
+        bools, for ``torsos (n, 7)``, ``qs (n, n_joints)``, ``stances (n, 4)``. The same
+        verdicts as ``check`` tick by tick (this default does exactly that); backends
+        override it with a cheaper batched broad phase."""
+        n = len(torsos)
+        self_col = np.zeros(n, dtype=bool)
+        env_col = np.zeros(n, dtype=bool)
+        for i in range(n):
+            report = self.check(torsos[i], qs[i], stances[i])
+            self_col[i], env_col[i] = report.self_collision, report.env_collision
+        return self_col, env_col
 
     def close(self) -> None:
         """Release backend resources (physics clients)."""

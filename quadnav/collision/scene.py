@@ -31,6 +31,10 @@ from quadnav.robot.model import RobotModel
 from quadnav.robot.urdf import Shape
 from quadnav.world.world import World
 
+FINE_CELL = 0.05  # metres: the height bound's cell for check_batch's broad phase
+_EPS = 1e-4  # metres: the batched broad phase errs this far toward asking the backend
+_CACHE_MOVE = 2e-3  # metres: a planted foot's known distance is reused while it moved less
+
 
 class HeightBound:
     """Upper bound of the world's height on a grid: max z of the triangles over each cell."""
@@ -48,13 +52,54 @@ class HeightBound:
         i0 = np.floor((lo - self.origin) / cell).astype(int)
         i1 = np.floor((hi - self.origin) / cell).astype(int)
         zmax = tris[:, :, 2].max(axis=1)
-        # most triangles cover one or a few cells; loop over the covered span sizes
+        # most triangles cover one or a few cells; loop over the covered span sizes. The few
+        # large ones (a flat ground of two triangles, box faces on a fine grid) are written
+        # one by one, so the span loop stays short
         span = i1 - i0
-        for dx in range(int(span[:, 0].max()) + 1):
-            for dy in range(int(span[:, 1].max()) + 1):
-                sel = (span[:, 0] >= dx) & (span[:, 1] >= dy)
-                np.maximum.at(grid, (i0[sel, 1] + dy, i0[sel, 0] + dx), zmax[sel])
+        big = np.any(span > 8, axis=1)
+        for t in np.flatnonzero(big):
+            cells = grid[i0[t, 1] : i1[t, 1] + 1, i0[t, 0] : i1[t, 0] + 1]
+            np.maximum(cells, zmax[t], out=cells)
+        small = ~big
+        if np.any(small):
+            i0s, spans, zs = i0[small], span[small], zmax[small]
+            for dx in range(int(spans[:, 0].max()) + 1):
+                for dy in range(int(spans[:, 1].max()) + 1):
+                    sel = (spans[:, 0] >= dx) & (spans[:, 1] >= dy)
+                    np.maximum.at(grid, (i0s[sel, 1] + dy, i0s[sel, 0] + dx), zs[sel])
         self.grid = grid
+        self._dilated: dict[int, np.ndarray] = {0: grid}
+
+    def max_near(self, xy: np.ndarray, radius: np.ndarray) -> np.ndarray:
+        """Upper bound of the world's height within ``radius`` of points ``xy``, vectorised:
+        ``xy (..., n, 2)``, ``radius (n,)`` -> ``(..., n)``.
+
+        The grid max-filtered by ``k = ceil(radius / cell)`` cells, read at the point's cell:
+        that window holds every cell the square ``xy ± radius`` touches (a point outside the
+        grid reads the nearest edge cell, whose window still holds the square's cells inside
+        the grid), so the bound is conservative like ``max_over``.
+        """
+        xy = np.asarray(xy, dtype=np.float64)
+        radius = np.broadcast_to(np.asarray(radius, dtype=np.float64), xy.shape[-2:-1])
+        ny, nx = self.grid.shape
+        ix = np.clip(np.floor((xy[..., 0] - self.origin[0]) / self.cell).astype(int), 0, nx - 1)
+        iy = np.clip(np.floor((xy[..., 1] - self.origin[1]) / self.cell).astype(int), 0, ny - 1)
+        ks = np.ceil(radius / self.cell - 1e-12).astype(int)
+        out = np.empty(xy.shape[:-1])
+        for k in np.unique(ks):
+            sel = ks == k
+            out[..., sel] = self._dilate(int(k))[iy[..., sel], ix[..., sel]]
+        return out
+
+    def _dilate(self, k: int) -> np.ndarray:
+        if k not in self._dilated:
+            from scipy.ndimage import maximum_filter
+
+            # outside the grid there is no world (-inf), so the edges are not extended
+            self._dilated[k] = maximum_filter(
+                self.grid, size=2 * k + 1, mode="constant", cval=-np.inf
+            )
+        return self._dilated[k]
 
     def max_over(self, xy: np.ndarray, radius: np.ndarray) -> np.ndarray:
         """Upper bound of the world's height over the squares ``xy ± radius`` (n,)."""
@@ -138,6 +183,16 @@ class SceneChecker(CollisionChecker):
         self.face_normals = [np.asarray(m.face_normals) for m in self.meshes]
         self.foot_links = set(int(i) for i in robot.foot_index)
         self.limb_of_foot = {int(i): k for k, i in enumerate(robot.foot_index)}
+        # for check_batch: a finer height bound (the broad phase decides most ticks there),
+        # and which limb's foot each object belongs to (-1: not a foot)
+        self.fine_height = (
+            HeightBound(self.meshes, min(float(height_cell), FINE_CELL))
+            if float(height_cell) > FINE_CELL
+            else self.height
+        )
+        self.obj_foot_limb = np.array(
+            [self.limb_of_foot.get(int(link), -1) for link in self.obj_link], dtype=int
+        )
 
     # ----- what a backend implements ----------------------------------------------------
 
@@ -168,6 +223,84 @@ class SceneChecker(CollisionChecker):
     def object_poses(self, torso: np.ndarray, q: np.ndarray) -> np.ndarray:
         return self.robot.link_matrices(torso, q)[self.obj_link] @ self.obj_local
 
+    def check_batch(
+        self, torsos: np.ndarray, qs: np.ndarray, stances: np.ndarray
+    ) -> tuple[np.ndarray, np.ndarray]:
+        """``check``'s verdicts for ``n`` configurations at once (see ``CollisionChecker``).
+
+        One batched FK poses every object of every tick; a numpy broad phase then settles
+        most of them without the backend, conservatively, so the verdicts are ``check``'s:
+
+        - self: the object pairs' bounding spheres overlap (as in ``check``);
+        - environment: an object whose bounding sphere clears the world's height bound
+          within its radius (plus the margin) by more than ``contact_margin`` cannot touch
+          it (``check`` asks the backend up to ``distance_horizon``, for distances this does
+          not report);
+        - a stance foot's sphere that is above all world geometry within its radius plus
+          the horizon, sunk at most ``stance_tolerance`` into it, is excused for sure
+          (no world point above its centre is in the backends' query range, so they sign
+          its distance positive and it is at least ``-stance_tolerance``).
+
+        Only ticks with survivors run the backend's exact queries, on the survivors alone.
+        """
+        torsos = np.asarray(torsos, dtype=np.float64).reshape(-1, 7)
+        n = len(torsos)
+        stances = np.asarray(stances, dtype=bool).reshape(n, 4)
+        self_col = np.zeros(n, dtype=bool)
+        env_col = np.zeros(n, dtype=bool)
+        if n == 0:
+            return self_col, env_col
+        mats = self.robot.link_matrices_batch(torsos, qs)
+        poses = mats[:, self.obj_link] @ self.obj_local  # (n, n_obj, 4, 4)
+        centres = (poses @ self.obj_centre[:, :, None])[..., :3, 0]
+        a, b = self.obj_pairs[:, 0], self.obj_pairs[:, 1]
+        gap = (
+            np.linalg.norm(centres[:, a] - centres[:, b], axis=-1)
+            - self.obj_radius[a]
+            - self.obj_radius[b]
+        )
+        self_mask = gap < 0  # (n, n_pairs)
+        r = self.obj_radius
+        bottom = centres[..., 2] - r
+        margin = self.contact_margin
+        top = self.fine_height.max_near(centres[..., :2], r + margin + _EPS)
+        near = bottom - top <= margin + _EPS  # (n, n_obj)
+        foot = self.obj_foot_limb >= 0
+        if np.any(foot):
+            limb = np.where(foot, self.obj_foot_limb, 0)
+            # planted foot spheres (a sphere's distance is what the backends sign exactly)
+            planted = stances[:, limb] & foot & self.obj_sphere & (r > self.stance_tolerance)
+            wide = self.fine_height.max_near(centres[..., :2], r + self.horizon + _EPS)
+            excused = planted & (wide <= bottom + self.stance_tolerance - _EPS)
+            near &= ~excused
+        else:
+            planted = np.zeros_like(near)
+        # a planted foot barely moves: its exact distance, once asked, bounds the next ticks'
+        # (a distance is 1-Lipschitz in the sphere's centre), so it is asked again only
+        # when the centre has moved or the bound no longer proves the foot excused
+        known: dict[int, tuple[np.ndarray, float]] = {}
+        for i in np.flatnonzero(self_mask.any(axis=1) | near.any(axis=1)):
+            objs = np.flatnonzero(near[i])
+            if known and len(objs):
+                keep = np.ones(len(objs), dtype=bool)
+                for n_o, o in enumerate(objs):
+                    ref = known.get(int(o)) if planted[i, o] else None
+                    if ref is None:
+                        continue
+                    moved = float(np.linalg.norm(centres[i, o] - ref[0]))
+                    if moved <= _CACHE_MOVE and ref[1] - moved >= -self.stance_tolerance + _EPS:
+                        keep[n_o] = False
+                objs = objs[keep]
+            pairs = self.obj_pairs[self_mask[i]]
+            if not len(objs) and not len(pairs):
+                continue
+            report = self._narrow(poses[i], centres[i], pairs, objs, stances[i])
+            self_col[i], env_col[i] = report.self_collision, report.env_collision
+            for o, d in report.extras["object_env_distance"].items():
+                if planted[i, o]:
+                    known[o] = (centres[i, o].copy(), min(d, self.horizon))
+        return self_col, env_col
+
     def check(self, torso: np.ndarray, q: np.ndarray, stance: np.ndarray) -> CollisionReport:
         stance = np.asarray(stance, dtype=bool).reshape(4)
         poses = self.object_poses(torso, q)
@@ -190,6 +323,18 @@ class SceneChecker(CollisionChecker):
                 - self.height.max_over(centres[near, :2], self.obj_radius[near])
             )
             near = near[local <= self.horizon]
+        return self._narrow(poses, centres, self_cand, near, stance)
+
+    def _narrow(
+        self,
+        poses: np.ndarray,
+        centres: np.ndarray,
+        self_cand: np.ndarray,
+        near: np.ndarray,
+        stance: np.ndarray,
+    ) -> CollisionReport:
+        """The backend's exact queries on the broad phase's survivors: object pairs
+        ``self_cand (m, 2)`` and objects ``near`` the world, for one configuration."""
         moved = np.union1d(self_cand.reshape(-1), near)
         if len(moved):
             self._set_poses(moved, poses[moved])
@@ -201,6 +346,7 @@ class SceneChecker(CollisionChecker):
                 la, lb = sorted((int(self.obj_link[oa]), int(self.obj_link[ob])))
                 self_pairs.add((names[la], names[lb]))
         link_dist: dict[int, float] = {}
+        obj_dist: dict[int, float] = {}
         if len(near):
             # which meshes' bounding boxes each near object's sphere (plus the horizon) reaches
             reach = (self.obj_radius[near] + self.horizon)[:, None, None]
@@ -213,6 +359,7 @@ class SceneChecker(CollisionChecker):
             meshes = [np.flatnonzero(row) for row in hit]
             for o, d in zip(near, self._world_distances(near, meshes), strict=True):
                 link = int(self.obj_link[o])
+                obj_dist[int(o)] = float(d)
                 link_dist[link] = min(link_dist.get(link, np.inf), float(d))
         env_links, min_env = [], np.inf
         for link, d in sorted(link_dist.items()):
@@ -235,5 +382,6 @@ class SceneChecker(CollisionChecker):
             extras={
                 "link_env_distance": {names[k]: v for k, v in link_dist.items()},
                 "self_depth": float(depth_self.max()) if len(depth_self) else 0.0,
+                "object_env_distance": obj_dist,  # per queried object index
             },
         )

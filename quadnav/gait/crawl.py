@@ -209,7 +209,9 @@ class CrawlGait(Gait):
             centre = np.array([*target.xy, z])
             serve = np.vstack([before, after[leg - 1]])
             limbs = np.array([1, 2, 3, 4, leg])
-            rpy = self.rotation.choose(centre, heading, rpy, serve, limbs, base, nominal_h, radii)
+            rpy = self.rotation.choose(
+                centre, heading, rpy, serve, limbs, base, nominal_h, radii, spec.vertical_range
+            )
             yaw = float(rpy[2])
             out.append(Waypoint(k, leg, centre, rpy, target))
         if self.settle:
@@ -219,7 +221,9 @@ class CrawlGait(Gait):
             z = float(self._ground(maps, xy, float(last[:, 2].mean()))[0]) + nominal_h
             centre = np.array([*xy, z])
             limbs = np.arange(1, 5)
-            rpy = self.rotation.choose(centre, heading, rpy, last, limbs, base, nominal_h, radii)
+            rpy = self.rotation.choose(
+                centre, heading, rpy, last, limbs, base, nominal_h, radii, spec.vertical_range
+            )
             out.append(Waypoint(max(plan.n_steps - 1, 0), 0, centre, rpy, None))
         return out
 
@@ -372,17 +376,13 @@ class CrawlGait(Gait):
         n = len(seg.torso)
         q_prev = state["q"]
         q_start = q_prev
+        # the whole segment's targets are known up front: one batched solve (ik_batch), then
+        # a failed tick keeps the previous configuration, as a tick-by-tick loop would
+        qs, ok, residual = _solve_segment(robot, seg, use_quats, q_prev)
         joints = np.empty((n, len(q_prev)))
-        ok = np.zeros(n, dtype=bool)
-        residual = np.zeros(n)
         for i in range(n):
-            res = robot.ik(
-                seg.torso[i], seg.feet[i], seg.quats[i] if use_quats else None, seed=q_prev
-            )
-            ok[i] = bool(res.ok)
-            residual[i] = float(res.residual)
-            if res.ok:
-                q_prev = np.asarray(res.q, dtype=np.float64)
+            if ok[i]:
+                q_prev = qs[i]
             joints[i] = q_prev
         self_col, env_col = self._check(collision, seg.torso, joints, seg.stance)
         feet = seg.feet
@@ -419,6 +419,9 @@ class CrawlGait(Gait):
         env_col = np.zeros(n, dtype=bool)
         if not self.check_collisions:
             return self_col, env_col
+        if hasattr(collision, "check_batch"):  # one batched broad phase for the segment
+            self_col, env_col = collision.check_batch(torso, joints, stance)
+            return np.asarray(self_col, dtype=bool), np.asarray(env_col, dtype=bool)
         for i in range(n):
             report = collision.check(torso[i], joints[i], stance[i])
             self_col[i] = report.self_collision
@@ -501,14 +504,22 @@ class CrawlGait(Gait):
             cspace_log.append(f"step {seg.step} shift: no torso path found")
             return None
         torso = np.array([pose(x) for x in path])
-        joints = np.empty((len(torso), len(q0)))
-        ok = np.zeros(len(torso), dtype=bool)
+        m = len(torso)
+        path_seg = Segment(
+            torso=torso,
+            feet=np.broadcast_to(feet, (m, 4, 3)),
+            quats=np.broadcast_to(quats, (m, 4, 4)),
+            stance=seg.stance,
+            support=seg.support,
+            step=seg.step,
+            kind=seg.kind,
+        )
+        qs, ok, _ = _solve_segment(robot, path_seg, use_quats, q0)
+        joints = np.empty((m, len(q0)))
         q_prev = q0
-        for i, t in enumerate(torso):
-            res = robot.ik(t, feet, quats if use_quats else None, seed=q_prev)
-            ok[i] = bool(res.ok)
-            if res.ok:
-                q_prev = np.asarray(res.q, dtype=np.float64)
+        for i in range(m):  # a failed tick keeps the previous configuration
+            if ok[i]:
+                q_prev = qs[i]
             joints[i] = q_prev
         self_col, env_col = self._check(collision, torso, joints, seg.stance)
         cspace_log.append(f"step {seg.step} shift: planned in torso pose space")
@@ -517,6 +528,9 @@ class CrawlGait(Gait):
     def _com(self, robot, torso: np.ndarray, joints: np.ndarray) -> np.ndarray:
         """Mass-weighted centre of mass (x, y) of every link, per tick."""
         masses = np.asarray(robot.link_masses(), dtype=np.float64)
+        if hasattr(robot, "link_matrices_batch"):  # one vectorised FK for the segment
+            xy = np.asarray(robot.link_matrices_batch(torso, joints))[..., :2, 3]
+            return xy.transpose(0, 2, 1) @ masses / masses.sum()
         out = np.empty((len(torso), 2))
         for i, (t, q) in enumerate(zip(torso, joints, strict=True)):
             poses = np.asarray(robot.link_poses(t, q))
@@ -548,6 +562,27 @@ class CrawlGait(Gait):
                 "cspace_planner": self.cspace_planner,
             },
         )
+
+
+def _solve_segment(robot, seg: Segment, use_quats: bool, seed: np.ndarray):
+    """``(q (n, n_joints), ok (n,), residual (n,))`` of every tick of ``seg``: batched when
+    the robot model offers ``ik_batch``, otherwise tick by tick seeded from the last answer."""
+    quats = seg.quats if use_quats else None
+    if hasattr(robot, "ik_batch"):
+        q, ok, residual = robot.ik_batch(seg.torso, seg.feet, quats, seed=seed)
+        return np.asarray(q, dtype=np.float64), np.asarray(ok, dtype=bool), np.asarray(residual)
+    n = len(seg.torso)
+    q = np.empty((n, len(seed)))
+    ok = np.zeros(n, dtype=bool)
+    residual = np.zeros(n)
+    q_prev = seed
+    for i in range(n):
+        res = robot.ik(seg.torso[i], seg.feet[i], None if quats is None else quats[i], seed=q_prev)
+        ok[i], residual[i] = bool(res.ok), float(res.residual)
+        q[i] = res.q
+        if res.ok:
+            q_prev = np.asarray(res.q, dtype=np.float64)
+    return q, ok, residual
 
 
 def _not_better(new: tuple, old: tuple) -> bool:

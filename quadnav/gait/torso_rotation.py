@@ -75,7 +75,7 @@ class TorsoRotation:
         max_tilt_rad: float = 0.35,
         max_yaw_offset_rad: float = 0.35,
         max_change_rad: float = 0.2,
-        vertical_range: float = 0.25,
+        vertical_range: float | None = None,
         smoothness: float = 0.5,
     ) -> None:
         if mode not in MODES:
@@ -84,7 +84,7 @@ class TorsoRotation:
             ("max_tilt_rad", max_tilt_rad),
             ("max_yaw_offset_rad", max_yaw_offset_rad),
             ("max_change_rad", max_change_rad),
-            ("vertical_range", vertical_range),
+            ("vertical_range", 1.0 if vertical_range is None else vertical_range),
         ):
             if not value > 0:
                 raise ConfigError(f"gait.rotation.{key}={value}: must be > 0")
@@ -94,7 +94,8 @@ class TorsoRotation:
         self.max_tilt = float(max_tilt_rad)
         self.max_yaw_offset = float(max_yaw_offset_rad)
         self.max_change = float(max_change_rad)
-        self.vertical_range = float(vertical_range)
+        # None: the robot's RobotSpec.vertical_range (robosimian 0.25 m), given to choose()
+        self.vertical_range = None if vertical_range is None else float(vertical_range)
         self.smoothness = float(smoothness)
 
     def choose(
@@ -107,17 +108,21 @@ class TorsoRotation:
         base_state: np.ndarray,
         nominal_height: float,
         range_radius: np.ndarray,
+        vertical_range: float | None = None,
     ) -> np.ndarray:
         """Roll, pitch, yaw ``(3,)`` for the torso at ``centre`` ``(3,)``.
 
         ``feet`` ``(k, 3)`` with their ``limbs`` (1..4) are every foot position the torso
         must serve at this waypoint (the stance now and the moving foot's landing);
         ``previous`` is the last waypoint's roll, pitch, yaw (yaw unwrapped near heading).
+        ``vertical_range`` is the robot's, used when the config's is None (neither: the
+        report robot's 0.25 m scaled by ``nominal_height``, 0.25 at 0.65 m).
         """
         if self.mode == "fixed":
             return np.array([0.0, 0.0, heading])
         nominal = np.column_stack([base_state, np.full(4, -nominal_height)])
-        scale = np.column_stack([range_radius, range_radius, np.full(4, self.vertical_range)])
+        vertical = self.vertical_range or vertical_range or 0.25 / 0.65 * nominal_height
+        scale = np.column_stack([range_radius, range_radius, np.full(4, vertical)])
         prev = np.array(previous, dtype=np.float64)
         prev[2] = heading + np.angle(np.exp(1j * (prev[2] - heading)))  # unwrap next to heading
         lo = np.maximum(

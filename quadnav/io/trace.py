@@ -6,7 +6,12 @@ field may be None when the run failed part-way) and writes whatever exists:
 - at t = 0: the terrain meshes, the height and cost maps (``foxglove.Grid``), the body
   path, one entity per footstep, start and goal arrows, and frame-locked link shapes;
 - per motion tick: ``/tf`` (world -> base_link -> every link, from forward kinematics),
-  ``/joint_states``, the commanded feet and ``/metrics``.
+  ``/joint_states``, the commanded feet and ``/metrics``;
+- with a physics replay (``sim=pybullet``: ``state.sim["trace"]``), its samples at the
+  motion's ticks: ``/sim/tf`` (world -> sim/world -> sim/base_link -> sim/<link>, forward
+  kinematics of the simulated torso and measured joints), ``/sim/robot`` (link shapes
+  locked to those frames), ``/sim/contacts`` and ``/sim/metrics`` (torso error vs plan,
+  per-foot contact and force).
 
 Stamps are motion time from a fixed base (0 + t), never wall time, so the same run gives
 the same file. The composed config is attached. The file is written to a temporary name
@@ -132,11 +137,7 @@ class TraceWriter:
     def _channel(self, topic: str, schema_name: str) -> int:
         if topic not in self._channels:
             if schema_name not in self._schemas:
-                data = (
-                    T.metrics_schema_bytes()
-                    if schema_name == T.METRICS[1]
-                    else schema_bytes(schema_name)
-                )
+                data = T.own_schema_bytes(schema_name) or schema_bytes(schema_name)
                 self._schemas[schema_name] = self._writer.register_schema(
                     schema_name, "jsonschema", data
                 )
@@ -351,6 +352,11 @@ def _write_robot_shapes(trace: TraceWriter, state, cfg=None) -> None:
     robot = getattr(state, "robot", None)
     if robot is None:
         return
+    trace.write(T.ROBOT, 0.0, {"deletions": [], "entities": _link_entities(robot)})
+
+
+def _link_entities(robot, prefix: str = "", color=T.LINK_COLOR) -> list[dict]:
+    """The frame-locked link shapes of ``robot`` in frames ``prefix + link`` (see above)."""
     spec = getattr(robot, "spec", None)
     foot_links = set(getattr(spec, "foot_links", ()))
     radius = float(getattr(spec, "foot_radius", 0.03) or 0.03)
@@ -359,30 +365,26 @@ def _write_robot_shapes(trace: TraceWriter, state, cfg=None) -> None:
     )
     entities = []
     for i, (link, link_shapes) in enumerate(zip(robot.link_names, shapes, strict=True)):
-        frame = T.BASE_FRAME if i == 0 else link
-        prims = _shape_primitives(link_shapes)
+        frame = prefix + (T.BASE_FRAME if i == 0 else link)
+        prims = _shape_primitives(link_shapes, color)
         if not any(prims.values()):
             if i == 0:
-                prims["cubes"] = [_cube(_torso_size(spec))]
+                prims["cubes"] = [_cube(_torso_size(spec), color)]
             else:
                 d = 2 * radius if link in foot_links else 0.06
-                sphere = {
-                    "pose": pose((0, 0, 0)),
-                    "size": vec3((d, d, d)),
-                    "color": rgba(T.LINK_COLOR),
-                }
+                sphere = {"pose": pose((0, 0, 0)), "size": vec3((d, d, d)), "color": rgba(color)}
                 prims["spheres"] = [sphere]
-        entities.append(entity(f"link/{link}", frame=frame, frame_locked=True, **prims))
-    trace.write(T.ROBOT, 0.0, {"deletions": [], "entities": entities})
+        entities.append(entity(f"{prefix}link/{link}", frame=frame, frame_locked=True, **prims))
+    return entities
 
 
-def _shape_primitives(shapes) -> dict[str, list]:
+def _shape_primitives(shapes, link_color=T.LINK_COLOR) -> dict[str, list]:
     """Foxglove primitives of a link's collision shapes (box, cylinder, sphere, convex mesh)."""
     prims: dict[str, list] = {"cubes": [], "cylinders": [], "spheres": [], "models": []}
     for shape in shapes:
         origin = np.asarray(shape.origin, dtype=float)
         p = pose(origin[:3, 3], Rotation.from_matrix(origin[:3, :3]).as_quat())
-        color = rgba(T.LINK_COLOR)
+        color = rgba(link_color)
         if shape.kind == "box":
             prims["cubes"].append({"pose": p, "size": vec3(shape.size), "color": color})
         elif shape.kind == "sphere":
@@ -395,13 +397,13 @@ def _shape_primitives(shapes) -> dict[str, list]:
                 {"pose": p, "size": size, "bottom_scale": 1.0, "top_scale": 1.0, "color": color}
             )
         elif shape.kind == "mesh" and shape.mesh is not None:
-            model = _mesh_model(shape.mesh, "", T.LINK_COLOR)["models"][0]
+            model = _mesh_model(shape.mesh, "", link_color)["models"][0]
             prims["models"].append({**model, "pose": p})
     return prims
 
 
-def _cube(size) -> dict:
-    return {"pose": pose((0, 0, 0)), "size": vec3(size), "color": rgba(T.LINK_COLOR)}
+def _cube(size, color=T.LINK_COLOR) -> dict:
+    return {"pose": pose((0, 0, 0)), "size": vec3(size), "color": rgba(color)}
 
 
 def _torso_size(spec) -> tuple[float, float, float]:
@@ -435,32 +437,34 @@ def _write_motion(trace: TraceWriter, state, cfg=None) -> None:
 
 
 def _transforms(
-    t: float, torso: np.ndarray, robot, q: np.ndarray, links: tuple[str, ...]
+    t: float,
+    torso: np.ndarray,
+    robot,
+    q: np.ndarray,
+    links: tuple[str, ...],
+    world: str = T.WORLD_FRAME,
+    prefix: str = "",
 ) -> list[dict]:
+    """world -> base_link -> every link at ``t``; frames other than ``world`` get ``prefix``."""
     ts = stamp(t)
-    out = [
-        {
-            "timestamp": ts,
-            "parent_frame_id": T.WORLD_FRAME,
-            "child_frame_id": T.BASE_FRAME,
-            "translation": vec3(torso[:3]),
-            "rotation": quat(torso[3:7]),
-        }
-    ]
+    base = prefix + T.BASE_FRAME
+    out = [_transform(ts, world, base, torso[:3], torso[3:7])]
     if robot is None or len(links) < 2:
         return out
     rel = relative_poses(torso, np.asarray(robot.link_poses(torso, q), dtype=float))
     for name, p in zip(links[1:], rel[1:], strict=False):  # links[0] is the torso: base_link itself
-        out.append(
-            {
-                "timestamp": ts,
-                "parent_frame_id": T.BASE_FRAME,
-                "child_frame_id": name,
-                "translation": vec3(p[:3]),
-                "rotation": quat(p[3:7]),
-            }
-        )
+        out.append(_transform(ts, base, prefix + name, p[:3], p[3:7]))
     return out
+
+
+def _transform(ts: dict, parent: str, child: str, p, q) -> dict:
+    return {
+        "timestamp": ts,
+        "parent_frame_id": parent,
+        "child_frame_id": child,
+        "translation": vec3(p),
+        "rotation": quat(q),
+    }
 
 
 def _feet_update(t: float, feet: np.ndarray, stance: np.ndarray) -> dict:
@@ -491,5 +495,190 @@ def _metrics(t: float, k: int, motion) -> dict:
     }
 
 
+def sim_ticks(sim_t: np.ndarray, motion_dt: float) -> np.ndarray:
+    """Indices of the physics samples nearest the motion's ticks (0, dt, 2 dt ...), and the last.
+
+    The replay records every physics step (240 Hz); the trace keeps one per control tick so
+    the file stays the size of the planned part and the two line up tick for tick.
+    """
+    sim_t = np.asarray(sim_t, dtype=float)
+    if len(sim_t) == 0:
+        return np.zeros(0, dtype=np.int64)
+    ticks = np.arange(0.0, sim_t[-1] + 0.5 * motion_dt, motion_dt)
+    idx = np.clip(np.searchsorted(sim_t, ticks), 0, len(sim_t) - 1)
+    before = np.clip(idx - 1, 0, len(sim_t) - 1)
+    idx = np.where(np.abs(sim_t[before] - ticks) < np.abs(sim_t[idx] - ticks), before, idx)
+    return np.unique(np.r_[idx, len(sim_t) - 1])
+
+
+_SIM_CHUNK = 500  # ticks whose forward kinematics are computed in one vectorised call
+
+
+def _write_sim(trace: TraceWriter, state, cfg=None) -> None:
+    """The physics replay as a second robot (``sim/`` frames), its contacts and its errors."""
+    sim = getattr(state, "sim", None) or {}
+    rec = sim.get("trace") if isinstance(sim, dict) else None
+    if rec is None or len(rec.get("t", ())) == 0:
+        return
+    motion = getattr(state, "motion", None)
+    robot = getattr(state, "robot", None)
+    t_all = np.asarray(rec["t"], dtype=float)
+    dt = float(motion.dt) if motion is not None else float(rec.get("dt", 1 / 240))
+    links = tuple(getattr(robot, "link_names", ())) if robot is not None else ()
+    if robot is not None:
+        trace.write(
+            T.SIM_ROBOT,
+            0.0,
+            {"deletions": [], "entities": _link_entities(robot, T.SIM_PREFIX, T.SIM_LINK_COLOR)},
+        )
+    idx = sim_ticks(t_all, dt)
+    torso = np.asarray(rec["torso"], dtype=float)[idx]
+    q = np.asarray(rec["joints"], dtype=float)[idx]
+    metrics = _sim_metric_arrays(rec, idx, motion)
+    feet = np.asarray(rec["feet"], dtype=float)[idx]
+    contacts = np.asarray(rec["contacts"], dtype=bool)[idx]
+    force = np.asarray(rec["contact_force"], dtype=float)[idx]
+    base = T.SIM_BASE_FRAME
+    for first in range(0, len(idx), _SIM_CHUNK):
+        chunk = slice(first, first + _SIM_CHUNK)
+        rel = (
+            _relative_link_poses(robot, torso[chunk], q[chunk])
+            if robot is not None and len(links) > 1
+            else None
+        )
+        for j, k in enumerate(idx[chunk]):
+            i = first + j
+            t = float(t_all[k])
+            ts = stamp(t)
+            tf = [
+                _transform(ts, T.WORLD_FRAME, T.SIM_WORLD_FRAME, (0, 0, 0), IDENTITY_Q),
+                _transform(ts, T.SIM_WORLD_FRAME, base, torso[i, :3], torso[i, 3:7]),
+            ]
+            if rel is not None:  # links[0] is the torso: sim/base_link itself
+                tf += [
+                    _transform(ts, base, T.SIM_PREFIX + name, p[:3], p[3:7])
+                    for name, p in zip(links[1:], rel[j, 1:], strict=False)
+                ]
+            trace.write(T.SIM_TF, t, {"transforms": tf})
+            trace.write(T.SIM_CONTACTS, t, _contacts_update(t, feet[i], contacts[i], force[i]))
+            trace.write(T.SIM_METRICS, t, _sim_metrics(t, i, int(k), metrics))
+
+
+def _relative_link_poses(robot, torsos: np.ndarray, qs: np.ndarray) -> np.ndarray:
+    """``(m, n_links, 7)`` link poses in their torso's frame, for ``m`` configurations."""
+    if not hasattr(robot, "link_matrices_batch"):  # a model with per-configuration FK only
+        return np.stack(
+            [
+                relative_poses(t, np.asarray(robot.link_poses(t, q), dtype=float))
+                for t, q in zip(torsos, qs, strict=True)
+            ]
+        )
+    mats = np.asarray(robot.link_matrices_batch(torsos, qs), dtype=float)  # (m, L, 4, 4)
+    r_t = Rotation.from_quat(torsos[:, 3:7]).as_matrix()  # (m, 3, 3)
+    pos = np.einsum("mji,mlj->mli", r_t, mats[:, :, :3, 3] - torsos[:, None, :3])
+    rot = np.swapaxes(r_t, 1, 2)[:, None] @ mats[:, :, :3, :3]
+    m, n_links = rot.shape[:2]
+    quats = Rotation.from_matrix(rot.reshape(-1, 3, 3)).as_quat().reshape(m, n_links, 4)
+    return np.concatenate([pos, quats], axis=2)
+
+
+def _planned_torso(motion, t: np.ndarray) -> np.ndarray:
+    """Planned torso at ``t``: position interpolated, orientation of the tick before (as the
+    replay's own measures do)."""
+    i = np.clip(np.floor(t / motion.dt + 1e-9).astype(np.int64), 0, motion.n_ticks - 1)
+    out = np.asarray(motion.torso, dtype=float)[i].copy()
+    for axis in range(3):
+        out[:, axis] = np.interp(t, motion.times, np.asarray(motion.torso)[:, axis])
+    return out
+
+
+def _z_axis(q: np.ndarray) -> np.ndarray:
+    return Rotation.from_quat(q).apply((0.0, 0.0, 1.0))
+
+
+def _contacts_update(t: float, feet, contacts: np.ndarray, force: np.ndarray) -> dict:
+    """One entity per simulated foot: green in contact, red in the air; its force in metadata."""
+    entities = []
+    for limb, (p, on, f) in enumerate(
+        zip(np.asarray(feet, dtype=float), contacts, force, strict=False), 1
+    ):
+        sphere = {
+            "pose": pose(p),
+            "size": vec3((0.06, 0.06, 0.06)),
+            "color": rgba(T.CONTACT_COLOR if on else T.NO_CONTACT_COLOR),
+        }
+        meta = [
+            {"key": "limb", "value": str(limb)},
+            {"key": "contact", "value": str(bool(on)).lower()},
+            {"key": "force_n", "value": f"{float(f):.2f}"},
+        ]
+        entities.append(entity(f"sim/foot/{limb}", t, spheres=[sphere], metadata=meta))
+    return {"deletions": [], "entities": entities}
+
+
+def _sim_metric_arrays(rec: dict, idx: np.ndarray, motion) -> dict[str, np.ndarray]:
+    """The /sim/metrics values of the samples ``idx``, as arrays (one row per sample)."""
+    t = np.asarray(rec["t"], dtype=float)[idx]
+    torso = np.asarray(rec["torso"], dtype=float)[idx]
+    force = np.asarray(rec["contact_force"], dtype=float)[idx]
+    body = rec.get("body_contact_force")
+    body_force = np.zeros(len(idx)) if body is None else np.asarray(body, dtype=float)[idx]
+    weight = float(rec.get("weight_n", 0.0) or 0.0)
+    out = {
+        "contacts": np.asarray(rec["contacts"], dtype=bool)[idx],
+        "contact_force_n": force,
+        "body_contact_force_n": body_force,
+        "load_frac": (force.sum(axis=1) + body_force) / weight
+        if weight > 0
+        else np.zeros(len(idx)),
+        "joint_err_rad": np.max(
+            np.abs(np.asarray(rec["joints"])[idx] - np.asarray(rec["joints_cmd"])[idx]), axis=1
+        )
+        if "joints_cmd" in rec
+        else np.zeros(len(idx)),
+    }
+    if motion is None:
+        return out | {"tick": np.arange(len(idx))}
+    plan = _planned_torso(motion, t)
+    err = torso[:, :3] - plan[:, :3]
+    cos = np.sum(_z_axis(torso[:, 3:7]) * _z_axis(plan[:, 3:7]), axis=1)
+    tick = np.clip(np.floor(t / motion.dt + 1e-9).astype(np.int64), 0, motion.n_ticks - 1)
+    return out | {
+        "tick": np.rint(t / motion.dt).astype(np.int64),
+        "torso_err_m": np.linalg.norm(err, axis=1),
+        "torso_err_xyz_m": err,
+        "tilt_deg": np.degrees(np.arccos(np.clip(cos, -1.0, 1.0))),
+        "planned_stance": np.asarray(motion.stance, dtype=bool)[tick],
+    }
+
+
+def _sim_metrics(t: float, i: int, sample: int, m: dict[str, np.ndarray]) -> dict:
+    """Message ``i`` of /sim/metrics (physics step ``sample``) from ``_sim_metric_arrays``."""
+    out: dict[str, Any] = {
+        "timestamp": stamp(t),
+        "tick": int(m["tick"][i]),
+        "sample": sample,
+        "torso_err_m": float(m["torso_err_m"][i]) if "torso_err_m" in m else 0.0,
+        "tilt_deg": float(m["tilt_deg"][i]) if "tilt_deg" in m else 0.0,
+        "joint_err_rad": float(m["joint_err_rad"][i]),
+        "contacts": [bool(c) for c in m["contacts"][i]],
+        "contact_force_n": [float(f) for f in m["contact_force_n"][i]],
+        "body_contact_force_n": float(m["body_contact_force_n"][i]),
+        "load_frac": float(m["load_frac"][i]),
+    }
+    if "torso_err_xyz_m" in m:
+        out["torso_err_xyz_m"] = [float(e) for e in m["torso_err_xyz_m"][i]]
+        out["planned_stance"] = [bool(s) for s in m["planned_stance"][i]]
+    return out
+
+
 # the trace's parts, in the order they are written (static scene first, then the ticks)
-_PARTS = (_write_header, _write_maps, _write_world, _write_plan, _write_robot_shapes, _write_motion)
+_PARTS = (
+    _write_header,
+    _write_maps,
+    _write_world,
+    _write_plan,
+    _write_robot_shapes,
+    _write_motion,
+    _write_sim,
+)

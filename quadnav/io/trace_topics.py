@@ -11,6 +11,11 @@ import json
 # ---- frames ------------------------------------------------------------------------------------
 WORLD_FRAME = "world"  # the fixed frame: the world's own coordinates
 BASE_FRAME = "base_link"  # the torso; every link's frame is a child of it
+# the physics replay's (sim=pybullet) own tree: world -> sim/world (identity) -> sim/base_link
+# -> sim/<link>, so the simulated robot stands beside the planned one in the same 3D view
+SIM_PREFIX = "sim/"
+SIM_WORLD_FRAME = SIM_PREFIX + WORLD_FRAME
+SIM_BASE_FRAME = SIM_PREFIX + BASE_FRAME
 
 # ---- topics: (topic, schema name) ---------------------------------------------------------------
 TF = ("/tf", "foxglove.FrameTransforms")  # world -> base_link -> every link, one message per tick
@@ -28,7 +33,16 @@ HEIGHT_MAP = ("/map/height", "foxglove.Grid")  # FLOAT32 field `elevation`: rend
 COST_MAP = ("/map/cost", "foxglove.Grid")  # FLOAT32 field `cost`
 METRICS = ("/metrics", "quadnav.Metrics")  # per tick: ik_ok, collisions, stability margin
 
-ALL_TOPICS = (
+# the physics replay (sim=pybullet), decimated from the physics rate to the motion's ticks
+SIM_TF = (
+    "/sim/tf",
+    "foxglove.FrameTransforms",
+)  # world -> sim/world -> sim/base_link -> sim/<link>
+SIM_ROBOT = ("/sim/robot", "foxglove.SceneUpdate")  # link shapes locked to the sim/ frames, once
+SIM_CONTACTS = ("/sim/contacts", "foxglove.SceneUpdate")  # simulated feet: in contact or not
+SIM_METRICS = ("/sim/metrics", "quadnav.SimMetrics")  # torso error vs plan, contacts, forces
+
+PLAN_TOPICS = (
     TF,
     JOINT_STATES,
     TERRAIN,
@@ -41,6 +55,8 @@ ALL_TOPICS = (
     COST_MAP,
     METRICS,
 )
+SIM_TOPICS = (SIM_TF, SIM_ROBOT, SIM_CONTACTS, SIM_METRICS)
+ALL_TOPICS = PLAN_TOPICS + SIM_TOPICS
 
 # ---- attachments -------------------------------------------------------------------------------
 CONFIG_ATTACHMENT = "config.yaml"  # the composed config, as YAML
@@ -61,6 +77,9 @@ PATH_COLOR = (1.0, 0.85, 0.0, 1.0)
 LINK_COLOR = (0.75, 0.75, 0.80, 0.8)
 STANCE_COLOR = (0.1, 0.8, 0.1, 1.0)
 SWING_COLOR = (1.0, 0.5, 0.0, 1.0)
+SIM_LINK_COLOR = (0.30, 0.55, 0.95, 0.5)  # the simulated robot: a translucent blue ghost
+CONTACT_COLOR = (0.1, 0.8, 0.1, 1.0)  # simulated foot touching the world
+NO_CONTACT_COLOR = (0.9, 0.1, 0.1, 1.0)  # simulated foot in the air
 
 # ---- the /metrics schema ------------------------------------------------------------------------
 METRICS_SCHEMA = {
@@ -106,3 +125,66 @@ METRICS_SCHEMA = {
 
 def metrics_schema_bytes() -> bytes:
     return json.dumps(METRICS_SCHEMA, separators=(",", ":")).encode()
+
+
+# ---- the /sim/metrics schema --------------------------------------------------------------------
+_FOUR_NUMBERS = {"type": "array", "items": {"type": "number"}, "minItems": 4, "maxItems": 4}
+SIM_METRICS_SCHEMA = {
+    "title": "quadnav.SimMetrics",
+    "description": "The physics replay against the plan, one message per motion tick",
+    "type": "object",
+    "properties": {
+        "timestamp": METRICS_SCHEMA["properties"]["timestamp"],
+        "tick": {"type": "integer", "minimum": 0, "description": "Motion tick (planned pose's)"},
+        "sample": {"type": "integer", "minimum": 0, "description": "Physics step index"},
+        "torso_err_m": {
+            "type": "number",
+            "description": "Distance of the simulated torso from the planned one (m)",
+        },
+        "torso_err_xyz_m": {
+            "type": "array",
+            "items": {"type": "number"},
+            "description": "Simulated minus planned torso position x, y, z (m)",
+        },
+        "tilt_deg": {
+            "type": "number",
+            "description": "Angle between the simulated and planned torso z axes (degrees)",
+        },
+        "joint_err_rad": {
+            "type": "number",
+            "description": "Largest |measured - commanded| joint position (rad)",
+        },
+        "contacts": {
+            "type": "array",
+            "items": {"type": "boolean"},
+            "description": "Simulated foot touches the world, limbs 1..4",
+        },
+        "planned_stance": {
+            "type": "array",
+            "items": {"type": "boolean"},
+            "description": "Planned stance, limbs 1..4",
+        },
+        "contact_force_n": {
+            **_FOUR_NUMBERS,
+            "description": "Normal contact force on each foot, limbs 1..4 (N)",
+        },
+        "body_contact_force_n": {
+            "type": "number",
+            "description": "Normal contact force on every link that is not a foot (N)",
+        },
+        "load_frac": {
+            "type": "number",
+            "description": "Total contact force over the robot's weight",
+        },
+    },
+    "required": ["timestamp", "tick", "torso_err_m", "tilt_deg", "contacts", "contact_force_n"],
+}
+
+# the trace's own (non-Foxglove) schemas, by name
+OWN_SCHEMAS = {METRICS[1]: METRICS_SCHEMA, SIM_METRICS[1]: SIM_METRICS_SCHEMA}
+
+
+def own_schema_bytes(name: str) -> bytes | None:
+    """The encoded schema of one of the trace's own schemas, or None for a Foxglove one."""
+    schema = OWN_SCHEMAS.get(name)
+    return None if schema is None else json.dumps(schema, separators=(",", ":")).encode()

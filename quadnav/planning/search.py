@@ -11,6 +11,11 @@ The planners give the search three things:
 - ``is_goal(s) -> bool``, tested when a state is popped (so the returned cost is optimal for
   an admissible, consistent heuristic).
 
+A planner on a regular lattice can pass a ``LatticeMoves`` instead of the callable: the
+neighbours are then fixed id offsets and the costs a per-state table, and the search loop
+reads them itself (no call, no lists built per expansion; the tables are read through
+memoryviews, so nothing of size ``n_states`` is converted to Python objects).
+
 The open list is a binary heap (``heapq``) with lazy deletion: a state whose cost improves
 is pushed again and the stale entry is skipped when popped. With ``n_states`` given, the
 g-values, parents and closed set are numpy arrays indexed by id (fast, for a lattice that
@@ -24,8 +29,9 @@ The search ends, never hangs: at the goal, when the open list is empty, after
 from __future__ import annotations
 
 import heapq
+import math
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -40,6 +46,23 @@ EXPANSION_BUDGET = "expansion_budget"
 TIME_BUDGET = "time_budget"
 
 _CLOCK_EVERY = 256  # expansions between wall-clock checks (time.perf_counter costs ~50 ns)
+
+
+@dataclass(frozen=True)
+class LatticeMoves:
+    """Successors on a regular lattice: from state ``s`` the move ``m`` leads to
+    ``s + offsets[s // group][m]`` and costs ``entry[that state] + move_cost[m]``.
+
+    ``offsets`` has one row per group of ``group`` consecutive ids (e.g. one row per yaw
+    plane, so a yaw that wraps around gets its own offsets); ``entry`` is a float array over
+    all ids, ``inf`` for a state that cannot be entered. The caller guarantees that every
+    offset from an enterable state stays inside the lattice (e.g. by an ``inf`` border).
+    """
+
+    offsets: Sequence[Sequence[int]]
+    move_cost: Sequence[float]
+    entry: np.ndarray
+    group: int
 
 
 @dataclass(frozen=True)
@@ -59,7 +82,7 @@ class SearchResult:
 
 def astar(
     start: int,
-    successors: Successors,
+    successors: Successors | LatticeMoves,
     heuristic: Heuristic,
     is_goal: Callable[[int], bool],
     n_states: int | None = None,
@@ -73,11 +96,26 @@ def astar(
     search near the straight line on cost-free ground. With ``lists=True`` (and
     ``n_states``) ``successors`` returns Python lists and the bookkeeping stays in Python
     lists: for a few dozen neighbours per expansion that beats numpy's per-call overhead
-    by about 3x. Returns a SearchResult; never raises for an unreachable goal.
+    by about 3x. ``successors`` as a ``LatticeMoves`` needs ``n_states`` and a heuristic
+    table. Returns a SearchResult; never raises for an unreachable goal.
     """
     t0 = time.perf_counter()
     h_of = heuristic.__getitem__ if isinstance(heuristic, np.ndarray) else heuristic
     h_start = float(np.asarray(h_of(np.array([start], dtype=np.int64))).reshape(-1)[0])
+    if isinstance(successors, LatticeMoves):
+        if n_states is None or not isinstance(heuristic, np.ndarray):
+            raise ValueError("astar with LatticeMoves needs n_states and a heuristic array")
+        return _astar_lattice(
+            start,
+            h_start,
+            successors,
+            heuristic,
+            is_goal,
+            n_states,
+            max_expansions,
+            time_budget_s,
+            t0,
+        )
     if n_states is not None and lists:
         h_list = heuristic.tolist() if isinstance(heuristic, np.ndarray) else None
         return _astar_lists(
@@ -238,6 +276,57 @@ def _astar_dicts(start, h_start, successors, h_of, is_goal, max_expansions, budg
             for s_i, g_i, h_i in zip(new_ids, new_g, h, strict=True):
                 if g_i + h_i < inf:
                     heapq.heappush(heap, (g_i + h_i, h_i, s_i))
+    elapsed = time.perf_counter() - t0
+    if status != FOUND:
+        return SearchResult(status, [], inf, expansions, elapsed)
+    path = [goal]
+    while path[-1] != start:
+        path.append(parent[path[-1]])
+    return SearchResult(FOUND, path[::-1], g[goal], expansions, elapsed)
+
+
+def _astar_lattice(start, h_start, moves, heuristic, is_goal, n, max_expansions, budget_s, t0):
+    inf = math.inf
+    g_arr = np.full(n, inf)
+    parent_arr = np.full(n, -1, dtype=np.int64)
+    # memoryviews index a numpy array about as fast as a list, without converting it
+    g, parent = memoryview(g_arr), memoryview(parent_arr)
+    entry = memoryview(np.ascontiguousarray(moves.entry, dtype=np.float64))
+    h = memoryview(np.ascontiguousarray(heuristic, dtype=np.float64))
+    closed = bytearray(n)
+    rows = [tuple(zip(offs, moves.move_cost, strict=True)) for offs in moves.offsets]
+    group = moves.group
+    g[start] = 0.0
+    heap: list[tuple[float, float, int]] = [(h_start, h_start, start)]
+    push, pop = heapq.heappush, heapq.heappop
+    expansions = 0
+    status = EXHAUSTED
+    goal = -1
+    while heap:
+        _, _, s = pop(heap)
+        if closed[s]:
+            continue
+        if is_goal(s):
+            status, goal = FOUND, s
+            break
+        if expansions >= max_expansions:
+            status = EXPANSION_BUDGET
+            break
+        if expansions % _CLOCK_EVERY == 0 and time.perf_counter() - t0 > budget_s:
+            status = TIME_BUDGET
+            break
+        closed[s] = 1
+        expansions += 1
+        gs = g[s]
+        for d, m in rows[s // group]:
+            t = s + d
+            g_t = gs + (entry[t] + m)  # the list mode's order of additions: equal costs
+            if g_t < g[t] and not closed[t]:
+                h_t = h[t]
+                if g_t + h_t < inf:
+                    g[t] = g_t
+                    parent[t] = s
+                    push(heap, (g_t + h_t, h_t, t))
     elapsed = time.perf_counter() - t0
     if status != FOUND:
         return SearchResult(status, [], inf, expansions, elapsed)

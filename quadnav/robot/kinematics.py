@@ -71,6 +71,11 @@ class LimbChains:
         self._k4 = np.zeros((4, n, 4, 4))
         self._k4[..., :3, :3] = self._k
         self._k4sq = self._k4 @ self._k4
+        # origin @ (I + s K + (1 - c) K^2) = (origin + origin K^2) + s (origin K) - c (origin K^2):
+        # the constant products are taken once, so a frame costs elementwise work only
+        self._o_k = self.origins @ self._k4
+        self._o_k2 = self.origins @ self._k4sq
+        self._o_base = self.origins + self._o_k2
         # Every link hangs off a prefix of one limb's chain (or off the torso): record which.
         self.link_limb: dict[str, tuple[int, int, np.ndarray]] = {}
         for link in urdf.links:
@@ -102,7 +107,7 @@ class LimbChains:
         """
         q = np.asarray(q, dtype=np.float64)
         s, c = np.sin(q)[..., None, None], np.cos(q)[..., None, None]
-        m = self.origins @ (self._eye4 + s * self._k4 + (1 - c) * self._k4sq)  # (..., 4, n, 4, 4)
+        m = self._o_base + s * self._o_k - c * self._o_k2  # (..., 4, n, 4, 4)
         out = np.empty(m.shape[:-3] + (self.n + 1, 4, 4))
         out[..., 0, :, :] = self._eye4
         out[..., 1, :, :] = m[..., 0, :, :]

@@ -132,6 +132,15 @@ class RobotModel:
         local = frames[self._link_limb, self._link_k] @ self._link_tail
         return pose_to_matrix(torso) @ local
 
+    def link_matrices_batch(self, torsos: np.ndarray, qs: np.ndarray) -> np.ndarray:
+        """``(n, n_links, 4, 4)`` world transforms of ``n`` configurations ``torsos (n, 7)``,
+        ``qs (n, n_joints)`` in one vectorised FK (the collision backends' batched check)."""
+        torsos = np.asarray(torsos, dtype=np.float64).reshape(-1, 7)
+        qs = np.asarray(qs, dtype=np.float64).reshape(len(torsos), 4, -1)
+        frames = self.chains.frames(qs)  # (n, 4, k+1, 4, 4)
+        local = frames[:, self._link_limb, self._link_k] @ self._link_tail
+        return pose_to_matrix(torsos)[:, None] @ local
+
     def link_poses(self, torso: np.ndarray, q: np.ndarray) -> np.ndarray:
         """``(n_links, 7)`` world poses x, y, z, qx, qy, qz, qw, ``link_names`` order."""
         return matrix_to_pose(self.link_matrices(torso, q))
@@ -188,6 +197,100 @@ class RobotModel:
                     retry.q, retry.ok, retry.residual, result.iterations + retry.iterations
                 )
         return result
+
+    def ik_batch(
+        self, torsos, feet, foot_quats=None, seed=None, refine: bool = True
+    ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """IK of ``n`` ticks at once: ``torsos (n, 7)``, ``feet (n, 4, 3)`` (world soles),
+        ``foot_quats (n, 4, 4)`` or None (as in ``ik``), ``seed (n_joints,)``.
+
+        Returns ``q (n, n_joints)``, ``ok (n,)`` and ``residual (n,)`` (metres), each tick
+        as good as a sequential ``ik`` would make it. Every tick starts from ``seed``
+        (default the nominal posture) in one batched DLS solve, which costs a fraction of
+        ``n`` separate calls (the solver's cost is numpy overhead, not arithmetic). Then,
+        with ``refine``, a second batched pass seeds each tick from its predecessor's answer
+        (tick 0 from ``seed``), so consecutive postures lie close together on the redundant
+        limbs' self-motion manifold, as a tick-by-tick solve would leave them. Ticks still
+        failing are re-solved one by one with ``ik`` from the last good answer before them
+        (which retries from the nominal posture). Never raises for unreachable or non-finite
+        targets: such ticks come back with ``ok`` False.
+        """
+        torsos = np.asarray(torsos, dtype=np.float64).reshape(-1, 7)
+        n = len(torsos)
+        feet = np.asarray(feet, dtype=np.float64).reshape(n, 4, 3)
+        q0 = self._nominal_q if seed is None else np.asarray(seed, dtype=np.float64).reshape(-1)
+        quats = None if foot_quats is None else np.asarray(foot_quats).reshape(n, 4, 4)
+        nj = len(self.joint_names)
+        q = np.tile(self._nominal_q, (n, 1))
+        ok = np.zeros(n, dtype=bool)
+        residual = np.full(n, np.inf)
+        if n == 0:
+            return q, ok, residual
+        finite = np.all(np.isfinite(torsos), axis=1) & np.all(np.isfinite(feet), axis=(1, 2))
+        if quats is not None:
+            finite &= np.all(np.isfinite(quats), axis=(1, 2))
+        if not np.all(np.isfinite(q0)):
+            return q, ok, residual
+        rows = np.flatnonzero(finite)
+        if len(rows):
+            t = pose_to_matrix(torsos[rows])  # (m, 4, 4)
+            rot_t = np.swapaxes(t[:, :3, :3], -1, -2)
+            # (foot - torso origin) in the torso frame, per foot: v @ R == R^T v
+            targets = (feet[rows] + self.sole_offset * EZ - t[:, None, :3, 3]) @ t[:, :3, :3]
+            rotations = None
+            if self.spec.foot_orientation:
+                if quats is None:
+                    # level feet turned by each torso's yaw (``level_foot_rotations``, batched)
+                    r = t[:, :3, :3]
+                    yaws = np.arctan2(r[:, 1, 0], r[:, 0, 0])
+                    c, sn = np.cos(yaws), np.sin(yaws)
+                    rz = np.zeros((len(rows), 3, 3))
+                    rz[:, 0, 0], rz[:, 0, 1], rz[:, 1, 0], rz[:, 1, 1] = c, -sn, sn, c
+                    rz[:, 2, 2] = 1.0
+                    world = rz[:, None] @ self._nominal_foot_rot
+                else:
+                    world = quat_to_matrix(quats[rows])
+                rotations = rot_t[:, None] @ world
+            qb, okb, resb = self._solve_batch(
+                targets, rotations, np.broadcast_to(q0, (len(rows), nj))
+            )
+            if refine and len(rows) > 1:
+                # seed each tick from the previous tick's answer (the first from ``seed``)
+                seeds = np.vstack([q0[None], qb[:-1]])
+                qr, okr, resr = self._solve_batch(targets, rotations, seeds)
+                take = okr | ~okb
+                qb[take], okb[take], resb[take] = qr[take], okr[take], resr[take]
+            q[rows], ok[rows], residual[rows] = qb, okb, resb
+        # what is still failing: one by one from the last good answer, as ``ik`` would
+        q_prev = q0
+        for i in range(n):
+            if ok[i] or not finite[i]:
+                if ok[i]:
+                    q_prev = q[i]
+                continue
+            res = self.ik(torsos[i], feet[i], None if quats is None else quats[i], seed=q_prev)
+            if res.ok or res.residual < residual[i]:
+                q[i], ok[i], residual[i] = res.q, res.ok, res.residual
+            if res.ok:
+                q_prev = q[i]
+        return q, ok, residual
+
+    def _solve_batch(
+        self, targets: np.ndarray, rotations: np.ndarray | None, q0: np.ndarray
+    ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        s = self.settings
+        m = len(targets)
+        q, perr, rerr, _ = self.chains.solve(
+            targets,
+            rotations,
+            np.asarray(q0).reshape(m, 4, -1),
+            self._lower4,
+            self._upper4,
+            self._nominal_q.reshape(4, -1),
+            s,
+        )
+        ok = np.all(perr < s.tolerance, axis=-1) & np.all(rerr < s.angle_tolerance, axis=-1)
+        return q.reshape(m, -1), ok, np.max(perr, axis=-1)
 
     def _solve(self, targets: np.ndarray, rotations: np.ndarray | None, q0: np.ndarray) -> IKResult:
         s = self.settings

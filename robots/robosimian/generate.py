@@ -228,6 +228,7 @@ def robot_yaml() -> str:
         "step_length: 0.175             # step planner dL (m)",
         "stability_target: 0.25         # step planner: margins above this cost nothing (m)",
         "step_height: 0.12              # crawl swing apex above the chord (m)",
+        "vertical_range: 0.25           # crawl torso rotation: a foot's vertical range (m)",
         "limbs:",
     ]
     for number, (sx, sy) in LIMBS.items():

@@ -51,7 +51,7 @@ def test_full_trace_reads_back(tmp_path, full_state):
     path = write_trace(tmp_path / "trace.mcap", CFG, full_state)
     summary, msgs, attachments, metadata = read_trace(path)
     check_schemas(summary)
-    assert set(msgs) == {t for t, _ in T.ALL_TOPICS}
+    assert set(msgs) == {t for t, _ in T.PLAN_TOPICS}
     motion = full_state.motion
 
     # one /joint_states, /tf, /metrics per tick, stamped with motion time from 0

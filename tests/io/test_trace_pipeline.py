@@ -11,19 +11,10 @@ FAST = ["heightmap.resolution=0.1"]
 
 
 def _run(cfg_factory, tmp_path, *overrides):
-    try:
-        from quadnav.pipeline import run
-
-        cfg = cfg_factory(*FAST, *overrides)
-    except Exception as exc:  # a stage or option file not written yet
-        pytest.skip(f"pipeline not complete yet: {type(exc).__name__}: {str(exc).splitlines()[0]}")
-    from quadnav.errors import QuadnavError
+    from quadnav.pipeline import run
 
     out = tmp_path / "run"
-    try:
-        row = run(cfg, out)
-    except QuadnavError as exc:  # another stage's config problem, not the trace's
-        pytest.skip(f"pipeline cannot run this yet: {str(exc).splitlines()[0]}")
+    row = run(cfg_factory(*FAST, *overrides), out)
     return row, out
 
 
@@ -52,8 +43,7 @@ def test_run_stopped_after_maps_leaves_trace_and_figure(cfg_factory, tmp_path):
 @pytest.mark.slow
 def test_full_run_trace_has_one_joint_state_per_tick(cfg_factory, tmp_path):
     row, out = _run(cfg_factory, tmp_path, "world=flat", "world.goal=[3.0,3.0,0.0]")
-    if row["status"] != "ok":
-        pytest.skip(f"the run did not reach the motion: {row['status']}: {row['message']}")
+    assert row["status"] == "ok", row["message"]
     assert not row.get("output_errors"), row.get("output_errors")
     summary, counts = _read(out / "trace.mcap")
     assert counts["/joint_states"] == row["n_ticks"] == counts["/tf"] == counts["/metrics"]

@@ -11,9 +11,8 @@ from scipy.spatial.transform import Rotation
 
 from quadnav.gait.base import Motion
 from quadnav.io.trace import write_trace
+from quadnav.robot import model
 from tests.io.synthetic import RunState, ramp_maps
-
-model = pytest.importorskip("quadnav.robot.model")
 
 
 @pytest.fixture(scope="module")

@@ -13,7 +13,9 @@ w_y: 1.0                 # metric weight of y differences (per m^2)
 w_yaw: 1.0               # metric weight of yaw differences (per rad^2), wrapped to +-pi
 step_weight: 1.0         # step cost per unit of move length (the report's "step-cost")
 goal_threshold: 0.25     # goal reached when the metric error is below this (>= half a lattice diagonal)
-heuristic: terrain       # report = Algorithm 3 only; terrain = max(Algorithm 3, 2-D Dijkstra bound)
+heuristic: auto          # report = Algorithm 3 only; terrain = max(Algorithm 3, 2-D Dijkstra bound);
+                         # lattice = exact cost-to-go (3-D Dijkstra); auto = terrain, then lattice if slow
+auto_expansions: 250     # heuristic=auto: expansions with the terrain bound before switching to lattice
 cost_threshold: 0.9      # a foot over a cost above this (normalised, 0..1) is untraversable
 max_height_spread_m: 0.3 # the four feet's heights may differ by at most this (metres; null = off)
 body_clearance_m: 0.3    # ground under the torso (centre, halfway to each foot) may rise at most this above

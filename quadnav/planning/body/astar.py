@@ -20,22 +20,34 @@
   unweighted by w_h) is below ``goal_threshold``; the exact goal pose is appended.
 
 Speed: the foot cost of every lattice state is computed up front in one vectorised pass
-(``Traversability.cost_grid``, tens of ms for the default 100k-state lattice), the lattice
-carries a one-state border of untraversable states so a successor is one addition of a
-precomputed offset, and the heuristic and goal error are tables over the lattice; the search is
-``planning.search.astar`` in its Python-list mode.
+(``Traversability.cost_grid``), the lattice carries a one-state border of untraversable
+states so a successor is one addition of a precomputed offset, and the heuristic and goal
+error are tables over the lattice; the search is ``planning.search.astar`` given the moves as
+``LatticeMoves`` (offsets and cost tables read through memoryviews: no per-expansion numpy
+call, no Python list of the whole lattice).
 
-``heuristic: terrain`` (an addition; ``report`` is Algorithm 3 alone) takes the larger of
-Algorithm 3's value and a 2-D Dijkstra cost-to-go over the x-y cells, each entered at its
-cheapest yaw: still a lower bound (so A* stays optimal), but it sees walls, so far fewer
-states are expanded behind obstacles and a walled-off goal fails before any search.
+Heuristics (``heuristic``; with the default weights all are admissible and consistent, so
+all return the same optimal cost; they differ in expansions and in set-up time):
+
+- ``report``: Algorithm 3 alone.
+- ``terrain`` (an addition): the larger of Algorithm 3's value and a 2-D Dijkstra
+  cost-to-go over the x-y cells, each entered at its cheapest yaw (scipy, a few ms). It sees
+  walls (a walled-off goal fails before any search) and is exact on flat ground, but taking
+  each cell's best yaw for free underestimates rough ground by ~10-15 %: 30k expansions on
+  ``world=fractal``.
+- ``lattice`` (an addition): the exact cost-to-go of every lattice state, as A* counts it
+  (one Dijkstra over the whole 3-D lattice graph, in C), so A* expands little more than the
+  path itself; that Dijkstra costs about as much as the rest of the plan together.
+- ``auto`` (default): ``terrain`` for up to ``auto_expansions`` expansions, enough on open
+  ground; a search not done by then restarts with ``lattice``. The reported expansions are
+  the two searches' sum.
 """
 
 from __future__ import annotations
 
 import math
 import time
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
@@ -47,7 +59,13 @@ from quadnav.planning.body.traversability import (
     check_number,
     wrap_angle,
 )
-from quadnav.planning.search import EXPANSION_BUDGET, TIME_BUDGET, astar
+from quadnav.planning.search import (
+    EXPANSION_BUDGET,
+    TIME_BUDGET,
+    LatticeMoves,
+    SearchResult,
+    astar,
+)
 from quadnav.world.world import Pose2, Region
 
 # the 26 moves of Algorithm 1: every (di, dj, dk) in {-1, 0, 1}^3 but (0, 0, 0)
@@ -61,7 +79,7 @@ MOVES = np.array(
     ],
     dtype=np.int64,
 )
-HEURISTICS = ("report", "terrain")
+HEURISTICS = ("report", "terrain", "lattice", "auto")
 
 
 @dataclass
@@ -75,7 +93,8 @@ class AStarBodyPlannerConfig(StateCostConfig):
     goal_threshold: float = 0.25  # goal reached when the metric error is below this
     max_expansions: int = 500_000  # expansion budget, then no_body_path
     time_budget_s: float = 20.0  # wall-clock budget, then no_body_path
-    heuristic: str = "terrain"  # "report" (Algorithm 3) or "terrain" (also a 2-D Dijkstra bound)
+    heuristic: str = "auto"  # report (Algorithm 3), terrain, lattice or auto: see the docstring
+    auto_expansions: int = 250  # heuristic=auto: terrain-bound expansions before the exact bound
     max_lattice_states: int = 20_000_000  # refuse lattices bigger than this (memory)
 
     def __post_init__(self) -> None:
@@ -93,6 +112,8 @@ class AStarBodyPlannerConfig(StateCostConfig):
         check_number("goal_threshold", self.goal_threshold, "metric units")
         check_number("max_expansions", self.max_expansions, "expansions", minimum=1, strict=False)
         check_number("time_budget_s", self.time_budget_s, "seconds")
+        check_number("auto_expansions", self.auto_expansions, "expansions", strict=False)
+        self.auto_expansions = int(self.auto_expansions)
         if self.heuristic not in HEURISTICS:
             raise ConfigError(
                 f"planner.body.heuristic={self.heuristic}: must be one of {', '.join(HEURISTICS)}"
@@ -208,31 +229,41 @@ class AStarBodyPlanner(BodyPlanner):
         foot_cost[:, [0, -1], :] = np.inf  # the border outside the region
         foot_cost[:, :, [0, -1]] = np.inf
         h = cfg.w_h * err
-        if cfg.heuristic == "terrain" and cfg.w_h > 0:  # (w_h = 0 is Dijkstra: no bound)
+        with np.errstate(invalid="ignore"):  # w_g = 0 times inf
+            entry = np.where(np.isfinite(foot_cost), cfg.w_g * foot_cost, np.inf).ravel()
+        bounded = cfg.w_h > 0  # (w_h = 0 is Dijkstra: no bound)
+        if bounded and cfg.heuristic in ("terrain", "auto"):
             bound = cfg.w_h * self._terrain_bound(lat, foot_cost, goal)  # (ny, nx), every yaw
             h = np.maximum(h.reshape(lat.shape), bound[None]).ravel()
+        elif bounded and cfg.heuristic == "lattice":
+            h = np.maximum(h, cfg.w_h * self._lattice_bound(lat, entry, err))
         s0 = lat.index_of(start)
         if not math.isfinite(h[s0]):
             raise StageFailure(
                 "no_body_path",
-                "the goal is cut off: no chain of traversable x-y cells joins start and goal "
-                "(2-D bound of heuristic=terrain)",
+                f"the goal is cut off: no chain of traversable states joins start and goal "
+                f"(bound of heuristic={cfg.heuristic})",
                 hl_search_s=time.perf_counter() - t0,
                 hl_expansions=0,
             )
-        with np.errstate(invalid="ignore"):  # w_g = 0 times inf
-            entry = np.where(np.isfinite(foot_cost), cfg.w_g * foot_cost, np.inf).ravel()
-        threshold = cfg.goal_threshold
-        result = astar(
-            s0,
-            self._successors(lat, entry),
-            h,
-            lambda s: err[s] < threshold,
-            n_states=lat.size,
-            lists=True,
-            max_expansions=cfg.max_expansions,
-            time_budget_s=max(cfg.time_budget_s - (time.perf_counter() - t0), 0.0),
-        )
+        is_goal = memoryview((err < cfg.goal_threshold).view(np.uint8)).__getitem__
+        moves = self._successors(lat, entry)
+
+        def search(h: np.ndarray, max_expansions: int) -> SearchResult:
+            left_s = max(cfg.time_budget_s - (time.perf_counter() - t0), 0.0)
+            return astar(s0, moves, h, is_goal, lat.size, max_expansions, left_s)
+
+        if bounded and cfg.heuristic == "auto" and cfg.max_expansions > cfg.auto_expansions:
+            # the cheap terrain bound first; a search it does not finish soon restarts with
+            # the exact bound (both optimal: the same cost, far fewer expansions in all)
+            result = search(h, cfg.auto_expansions)
+            if result.status == EXPANSION_BUDGET:
+                spent = result.expansions
+                h = np.maximum(h, cfg.w_h * self._lattice_bound(lat, entry, err))
+                result = search(h, cfg.max_expansions - spent)
+                result = replace(result, expansions=result.expansions + spent)
+        else:
+            result = search(h, cfg.max_expansions)
         if not result.found:
             why = {
                 EXPANSION_BUDGET: f"max_expansions={cfg.max_expansions} ran out",
@@ -270,24 +301,15 @@ class AStarBodyPlanner(BodyPlanner):
         dyaw2 = cfg.w_yaw * (MOVES[:, 2] * math.radians(cfg.dyaw_deg)) ** 2
         return np.sqrt(dxy2 + dyaw2), np.sqrt(dxy2)
 
-    def _successors(self, lat: Lattice, entry: np.ndarray):
-        """``s -> (ids, costs)`` over the 26 moves; ``entry`` is w_g * foot cost by id."""
+    def _successors(self, lat: Lattice, entry: np.ndarray) -> LatticeMoves:
+        """The 26 moves as id offsets per yaw plane; ``entry`` is w_g * foot cost by id."""
         n_yaw, ny, nx = lat.shape
-        plane = ny * nx
         k = np.arange(n_yaw)[:, None]
         # id offset of each move from a state in yaw bin k (the yaw wraps, x and y never
         # leave the lattice from a traversable state thanks to the untraversable border)
-        offsets = ((k + MOVES[:, 2]) % n_yaw - k) * plane + MOVES[:, 1] * nx + MOVES[:, 0]
-        # Python lists: 26 neighbours are too few for numpy's per-call overhead to pay off
-        move_cost = (self.cfg.w_g * self.cfg.step_weight * self._move_costs()[0]).tolist()
-        offsets_list = offsets.tolist()
-        entry_list = entry.tolist()
-
-        def successors(s: int) -> tuple[list[int], list[float]]:
-            ids = [s + d for d in offsets_list[s // plane]]
-            return ids, [entry_list[i] + m for i, m in zip(ids, move_cost, strict=True)]
-
-        return successors
+        offsets = ((k + MOVES[:, 2]) % n_yaw - k) * (ny * nx) + MOVES[:, 1] * nx + MOVES[:, 0]
+        move_cost = self.cfg.w_g * self.cfg.step_weight * self._move_costs()[0]
+        return LatticeMoves(offsets.tolist(), move_cost.tolist(), entry, ny * nx)
 
     def _terrain_bound(self, lat: Lattice, foot_cost: np.ndarray, goal: Pose2) -> np.ndarray:
         """(ny, nx) lower bound on the cost-to-go: Dijkstra over x-y cells, each entered at
@@ -324,3 +346,50 @@ class AStarBodyPlanner(BodyPlanner):
         dist = dijkstra(graph, directed=True, indices=goals, min_only=True)
         slack = 1e-12 * ny * nx  # undo the floors' largest possible sum
         return np.where(np.isfinite(dist), np.maximum(dist - slack, 0.0), np.inf).reshape(ny, nx)
+
+    def _lattice_bound(self, lat: Lattice, entry: np.ndarray, err: np.ndarray) -> np.ndarray:
+        """The exact cost-to-go of every lattice state (flat by id), as A* counts it: the
+        cheapest path to a goal state ``q`` plus ``err[q]`` (the heuristic A* ends on, when
+        w_h = 1). One Dijkstra (scipy, C) over the reversed lattice graph from a source
+        joined to each goal state ``q`` by an edge of ``err[q]``; ``entry`` is w_g * foot cost.
+
+        The graph is built straight in CSR form: row ``v`` holds the 26 predecessors ``u`` of
+        a traversable state ``v`` (``u`` + move = ``v``), each edge costing what entering
+        ``v`` by that move costs, so the rows are one (traversable states, 26) array.
+        """
+        from scipy.sparse import csr_matrix
+        from scipy.sparse.csgraph import dijkstra
+
+        n_yaw, ny, nx = lat.shape
+        plane, n = ny * nx, lat.size
+        k = np.arange(n_yaw)[:, None]
+        back = ((k - MOVES[:, 2]) % n_yaw - k) * plane - MOVES[:, 1] * nx - MOVES[:, 0]
+        move_cost = self.cfg.w_g * self.cfg.step_weight * self._move_costs()[0]
+        index = np.int32 if (n + 1) * len(MOVES) < 2**31 else np.int64
+        v = np.flatnonzero(np.isfinite(entry)).astype(index)
+        goals = np.flatnonzero(err < self.cfg.goal_threshold).astype(index)
+        m, n_moves = len(v), len(MOVES)
+        cols = np.empty(m * n_moves + len(goals), dtype=index)
+        w = np.empty(len(cols))
+        # row blocks per yaw plane (ids are sorted, so a plane's states are contiguous and
+        # share one offset row): broadcast sums, no gathers
+        lo = np.searchsorted(v, np.arange(n_yaw + 1) * plane)
+        for kk in range(n_yaw):
+            a, b = lo[kk] * n_moves, lo[kk + 1] * n_moves
+            vk = v[lo[kk] : lo[kk + 1], None]
+            np.add(vk, back[kk].astype(index), out=cols[a:b].reshape(-1, n_moves))
+            np.add(entry[vk], move_cost, out=w[a:b].reshape(-1, n_moves))
+        cols[m * n_moves :] = goals
+        w[m * n_moves :] = err[goals]
+        # a tiny floor keeps zero-cost edges (scipy drops explicit zeros); undone below
+        floor = 1e-12
+        np.maximum(w, floor, out=w)
+        counts = np.zeros(n + 1, dtype=index)
+        counts[v] = n_moves
+        counts[n] = len(goals)  # the source, node n
+        indptr = np.zeros(n + 2, dtype=index)
+        np.cumsum(counts, out=indptr[1:])
+        graph = csr_matrix((w, cols, indptr), shape=(n + 1, n + 1))
+        dist = dijkstra(graph, directed=True, indices=n)[:n]
+        slack = floor * (n + 1)  # the floors' largest possible sum
+        return np.where(np.isfinite(dist), np.maximum(dist - slack, 0.0), np.inf)

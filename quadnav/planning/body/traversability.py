@@ -197,9 +197,15 @@ class Traversability:
         return f, (v >= lo - h) & (v <= hi + h)
 
     @staticmethod
-    def _take(data: np.ndarray, iy: np.ndarray, ix: np.ndarray) -> np.ndarray:
-        """``data[iy[p, j], ix[p, i]]`` as ``(P, ny, nx)`` (one flat gather of just those cells)."""
-        return data.ravel()[(iy * data.shape[1])[:, :, None] + ix[:, None, :]]
+    def _flat_index(data: np.ndarray, iy: np.ndarray, ix: np.ndarray) -> np.ndarray:
+        """Flat indices of the cells ``data[iy[p, j], ix[p, i]]``: ``(P, ny, nx)``."""
+        return (iy * data.shape[1])[:, :, None] + ix[:, None, :]
+
+    @staticmethod
+    def _take(data: np.ndarray, flat_index: np.ndarray, shift: int = 0) -> np.ndarray:
+        """The cells at ``flat_index + shift`` (one flat gather; the shift is a view's start,
+        so the neighbouring corners of a bilinear lookup need no index arithmetic)."""
+        return np.take(data.ravel()[shift:], flat_index)
 
     @staticmethod
     def _mask(v: np.ndarray, inx: np.ndarray, iny: np.ndarray) -> np.ndarray:
@@ -216,8 +222,9 @@ class Traversability:
         ix0 = np.minimum(np.floor(fx).astype(np.int64), nx - 2)
         iy0 = np.minimum(np.floor(fy).astype(np.int64), ny - 2)
         tx, ty = (fx - ix0)[:, None, :], (fy - iy0)[:, :, None]
-        v00, v01 = self._take(cm.data, iy0, ix0), self._take(cm.data, iy0, ix0 + 1)
-        v10, v11 = self._take(cm.data, iy0 + 1, ix0), self._take(cm.data, iy0 + 1, ix0 + 1)
+        at = self._flat_index(cm.data, iy0, ix0)  # ix0 <= nx - 2, iy0 <= ny - 2: in the map
+        v00, v01 = self._take(cm.data, at), self._take(cm.data, at, 1)
+        v10, v11 = self._take(cm.data, at, nx), self._take(cm.data, at, nx + 1)
         v = (v00 * (1 - tx) + v01 * tx) * (1 - ty) + (v10 * (1 - tx) + v11 * tx) * ty
         return self._mask(v, inx, iny)
 
@@ -229,7 +236,7 @@ class Traversability:
         _, iny = self._axis(hm, py, 1)
         ix = np.clip(np.rint((px - hm.origin[0]) / hm.resolution).astype(np.int64), 0, nx - 1)
         iy = np.clip(np.rint((py - hm.origin[1]) / hm.resolution).astype(np.int64), 0, ny - 1)
-        return self._mask(self._take(hm.data, iy, ix), inx, iny)
+        return self._mask(self._take(hm.data, self._flat_index(hm.data, iy, ix)), inx, iny)
 
     # ---- scalar ---------------------------------------------------------------------------
     def _scalar_lists(self) -> tuple[list[float], list[float]]:

@@ -63,30 +63,26 @@ def walled_maps() -> TerrainMaps:
 
 
 def real_world_maps(name: str):
-    """(World, TerrainMaps) of a built-in world with the default height mapper and cost model,
-    or a pytest skip while those modules are not in the tree yet."""
-    try:
-        from quadnav.config import build
-        from quadnav.maps.cost import CostModel
-        from quadnav.maps.gradient import gradient_map
-        from quadnav.maps.height import HeightMapper
-        from quadnav.paths import CONF_DIR
-        from quadnav.world.world import WorldGenerator
+    """(World, TerrainMaps) of a built-in world with the default height mapper and cost model."""
+    from quadnav.config import build
+    from quadnav.maps.cost import CostModel
+    from quadnav.maps.gradient import gradient_map
+    from quadnav.maps.height import HeightMapper
+    from quadnav.paths import CONF_DIR
+    from quadnav.world.world import WorldGenerator
 
-        def option(group: str, opt: str):
-            root = OmegaConf.create(
-                {"seed": 0, group: OmegaConf.load(CONF_DIR / group / f"{opt}.yaml")}
-            )
-            return root[group]
-
-        world = build(option("world", name), WorldGenerator, "world").build()
-        height = build(option("heightmap", "trimesh"), HeightMapper, "heightmap").build(
-            world, np.random.default_rng(0)
+    def option(group: str, opt: str):
+        root = OmegaConf.create(
+            {"seed": 0, group: OmegaConf.load(CONF_DIR / group / f"{opt}.yaml")}
         )
-        gradient = gradient_map(height)
-        cost = build(option("costmap", "report"), CostModel, "costmap").build(height, gradient)
-    except (ImportError, FileNotFoundError) as exc:  # pragma: no cover - until the worlds land
-        pytest.skip(f"built-in world {name!r} not available yet: {exc}")
+        return root[group]
+
+    world = build(option("world", name), WorldGenerator, "world").build()
+    height = build(option("heightmap", "trimesh"), HeightMapper, "heightmap").build(
+        world, np.random.default_rng(0)
+    )
+    gradient = gradient_map(height)
+    cost = build(option("costmap", "report"), CostModel, "costmap").build(height, gradient)
     return world, TerrainMaps(height, gradient, cost, build_scatter(height, cost))
 
 

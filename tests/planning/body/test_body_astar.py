@@ -12,7 +12,7 @@ from omegaconf import OmegaConf
 from quadnav.config import build
 from quadnav.errors import ConfigError, StageFailure
 from quadnav.paths import CONF_DIR
-from quadnav.planning.body.astar import AStarBodyPlanner
+from quadnav.planning.body.astar import AStarBodyPlanner, Lattice
 from quadnav.planning.body.base import BodyPlanner
 
 
@@ -34,12 +34,16 @@ def test_default_option_file_builds():
     planner = build(root.body, BodyPlanner, "planner/body")
     assert isinstance(planner, AStarBodyPlanner)
     assert planner.cfg.dyaw_deg == 22.5 and planner.cfg.w_g == 1.0 and planner.cfg.w_h == 1.0
+    assert planner.cfg.heuristic == "auto"
     root.body.dxx = 0.1  # a typo is an error naming the group
     with pytest.raises(ConfigError, match="planner/body"):
         build(root.body, BodyPlanner, "planner/body")
 
 
-@pytest.mark.parametrize("heuristic", ["report", "terrain"])
+HEURISTICS = ["report", "terrain", "lattice", "auto"]
+
+
+@pytest.mark.parametrize("heuristic", HEURISTICS)
 def test_flat_world_path_is_straight(flat_maps, heuristic):
     path = AStarBodyPlanner(heuristic=heuristic).plan(flat_maps, REGION, BASE, START, GOAL)
     assert_straight(path, START, GOAL)
@@ -54,7 +58,7 @@ def test_flat_world_goal_off_the_lattice_and_turned(flat_maps):
     np.testing.assert_allclose(path.poses[-1], goal)
 
 
-@pytest.mark.parametrize("heuristic", ["report", "terrain"])
+@pytest.mark.parametrize("heuristic", HEURISTICS)
 def test_obstacle_world_goes_around(obstacle_maps, heuristic):
     path = AStarBodyPlanner(heuristic=heuristic).plan(obstacle_maps, REGION, BASE, START, GOAL)
     assert np.all(feet_heights(obstacle_maps, path.poses) < 0.2)  # no foot on the box
@@ -67,7 +71,7 @@ def test_obstacle_world_goes_around(obstacle_maps, heuristic):
 def test_walled_goal_is_no_body_path(walled_maps):
     region = (0.0, 0.0, 4.5, 4.0)
     start, goal = (1.0, 2.0, 0.0), (3.0, 2.0, 0.0)
-    for heuristic in ("report", "terrain"):
+    for heuristic in HEURISTICS:
         with pytest.raises(StageFailure) as info:
             AStarBodyPlanner(heuristic=heuristic).plan(walled_maps, region, BASE, start, goal)
         assert info.value.status == "no_body_path"
@@ -99,10 +103,40 @@ def test_admissible_heuristic_gives_the_dijkstra_cost():
         maps, region, BASE, start, goal
     )
     assert same.cost == dijkstra.cost and same.expansions == dijkstra.expansions
-    for heuristic in ("report", "terrain"):
-        astar = AStarBodyPlanner(heuristic=heuristic, **kw).plan(maps, region, BASE, start, goal)
+    variants = [{"heuristic": h} for h in HEURISTICS] + [
+        {"heuristic": "auto", "auto_expansions": 5}  # switches to the exact bound
+    ]
+    expansions = {}
+    for variant in variants:
+        astar = AStarBodyPlanner(**variant, **kw).plan(maps, region, BASE, start, goal)
         assert astar.cost == pytest.approx(dijkstra.cost, rel=1e-9)
         assert astar.expansions < dijkstra.expansions
+        expansions[tuple(variant.values())] = astar.expansions
+    # the exact cost-to-go leaves (almost) nothing to search but the path
+    assert expansions[("lattice",)] < expansions[("terrain",)] < expansions[("report",)]
+    assert expansions[("auto", 5)] <= 5 + expansions[("lattice",)]
+
+
+def test_lattice_bound_is_the_exact_cost_to_go(obstacle_maps):
+    """With the exact cost-to-go, A* only expands states of optimal paths (on this cost-free
+    floor there are many of equal length), and ends with the optimal cost."""
+    kw = dict(goal_threshold=1e-6)  # the goal is on the lattice
+    path = AStarBodyPlanner(heuristic="lattice", **kw).plan(
+        obstacle_maps, REGION, BASE, START, GOAL
+    )
+    terrain = AStarBodyPlanner(heuristic="terrain", **kw).plan(
+        obstacle_maps, REGION, BASE, START, GOAL
+    )
+    assert path.cost == pytest.approx(terrain.cost, rel=1e-12)
+    assert path.expansions < terrain.expansions and path.expansions < 5 * len(path.poses)
+    planner = AStarBodyPlanner(heuristic="lattice", **kw)
+    cfg = planner.cfg
+    trav = cfg.traversability(obstacle_maps, BASE)
+    lat = Lattice.around(START, REGION, cfg.dx, cfg.dy, cfg.n_yaw)
+    foot = trav.cost_grid(lat.xs, lat.ys, lat.yaws)
+    foot[:, [0, -1], :] = foot[:, :, [0, -1]] = np.inf
+    bound = planner._lattice_bound(lat, foot.ravel(), planner._goal_error(lat, GOAL))
+    assert bound[lat.index_of(START)] == pytest.approx(path.cost, abs=1e-6)  # (the floors)
 
 
 def test_invalid_start_and_goal(obstacle_maps):

@@ -5,7 +5,6 @@ from __future__ import annotations
 import numpy as np
 import pytest
 from hydra.core.global_hydra import GlobalHydra
-from hydra.errors import MissingConfigException
 
 from quadnav.config import build, compose
 from quadnav.errors import StageFailure
@@ -25,10 +24,6 @@ from quadnav.world.world import WorldGenerator
 def _compose(*overrides: str):
     try:
         return compose(list(overrides))
-    except (
-        MissingConfigException
-    ) as exc:  # a config group another stage's author has not written yet
-        pytest.skip(f"config incomplete: {exc}".splitlines()[0])
     finally:
         GlobalHydra.instance().clear()
 
