@@ -8,7 +8,8 @@ alone; weighted, w_h = 1.5), OMPL RRTConnect
 (defaults) and
 OMPL RRTstar (1 s), each over several seeds (the A* is deterministic: its seeds repeat
 the plan for timing). The first line times a fixed Python loop, to tell a loaded machine
-from a slow planner. Prints median time, expansions (OMPL: validity checks), path cost
+from a slow planner. Prints median wall time, CPU time (process_time: less dependent on
+the machine load), expansions (OMPL: validity checks), path cost
 (the A*'s measure, traversability.path_cost) and length, with the min-max over seeds.
 """
 
@@ -75,8 +76,8 @@ def main(argv: list[str] | None = None) -> None:
     print(f"load gauge: sum(range(3e6)) took {time.perf_counter() - t0:.3f} s")
     base = load_robot_file(ROBOTS_DIR / "robosimian" / "robot.yaml").spec.base_state
     print(
-        "{:9} {:16} {:>3} {:>16} {:>17} {:>18} {:>8}".format(
-            "world", "planner", "ok", "time ms", "expansions", "cost", "length m"
+        "{:9} {:16} {:>3} {:>16} {:>7} {:>17} {:>18} {:>8}".format(
+            "world", "planner", "ok", "time ms", "cpu ms", "expansions", "cost", "length m"
         )
     )
     for wname in args.worlds:
@@ -85,10 +86,12 @@ def main(argv: list[str] | None = None) -> None:
             rows = []
             for seed in range(args.seeds):
                 try:
+                    cpu0 = time.process_time()
                     p = PLANNERS[pname](seed).plan(
                         maps, world.region, base, world.start, world.goal
                     )
-                    rows.append((p.search_s * 1e3, p.expansions, p.cost, p.length_m))
+                    cpu = (time.process_time() - cpu0) * 1e3  # less load-dependent than wall
+                    rows.append((p.search_s * 1e3, cpu, p.expansions, p.cost, p.length_m))
                 except StageFailure as exc:
                     print(
                         f"  {wname} {pname} seed {seed}: {exc.status}: {exc.message}",
@@ -97,13 +100,14 @@ def main(argv: list[str] | None = None) -> None:
             if not rows:
                 print(f"{wname:9} {pname:16} {0:>3}")
                 continue
-            t, e, c, n = zip(*rows, strict=True)
+            t, u, e, c, n = zip(*rows, strict=True)
 
             def fmt(v, f):
                 return f"{statistics.median(v):{f}} [{min(v):{f}}-{max(v):{f}}]"
 
             print(
-                f"{wname:9} {pname:16} {len(rows):>3} {fmt(t, '.0f'):>16} {fmt(e, '.0f'):>17} "
+                f"{wname:9} {pname:16} {len(rows):>3} {fmt(t, '.0f'):>16} "
+                f"{statistics.median(u):7.0f} {fmt(e, '.0f'):>17} "
                 f"{fmt(c, '.2f'):>18} {statistics.median(n):8.2f}"
             )
 

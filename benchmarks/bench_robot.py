@@ -63,7 +63,20 @@ def bench_ik(model: RobotModel, cases) -> dict[str, float]:
             torso[0] += 0.005 * (1 if (k // 20) % 2 == 0 else -1)
             res = model.ik(torso, feet, seed=q)
             q, iters = res.q, iters + res.iterations
+    # the same tracking targets, every tick in one ik_batch call (the gait's phases)
+    torso = cases[0][0].copy()
+    torsos = []
+    for k in range(len(cases)):
+        torso[0] += 0.005 * (1 if (k // 20) % 2 == 0 else -1)
+        torsos.append(torso.copy())
+    torsos = np.array(torsos)
+    q0 = model.ik(cases[0][0], feet).q
+    with Clock() as batch:
+        _, ok, _ = model.ik_batch(torsos, np.broadcast_to(feet, (len(cases), 4, 3)), seed=q0)
     return {
+        "batch_ms": 1e3 * batch.wall / len(cases),
+        "batch_cpu_ms": 1e3 * batch.cpu / len(cases),
+        "batch_ok": float(np.mean(ok)),
         "cold_ms": 1e3 * cold.wall / len(cases),
         "cold_cpu_ms": 1e3 * cold.cpu / len(cases),
         "track_cpu_ms": 1e3 * track.cpu / len(cases),
@@ -100,6 +113,10 @@ def main() -> None:
         f"{1e3 / ik['track_cpu_ms']:.0f} solves/s cpu, "
         f"{ik['track_iters']:.1f} iterations"
     )
+    print(
+        f"IK tracking, one ik_batch call: {ik['batch_ms']:.3f} ms/tick wall "
+        f"({ik['batch_cpu_ms']:.3f} cpu), ok {100 * ik['batch_ok']:.0f}%"
+    )
     ground = trimesh.creation.box(extents=(10.0, 10.0, 1.0))
     ground.apply_translation((0, 0, -0.5))
     block = trimesh.creation.box(extents=(0.3, 0.3, 0.3))
@@ -116,6 +133,14 @@ def main() -> None:
         print(
             f"collision {cls.name:8s}: {1e3 * wall:.3f} ms/check wall ({1e3 * cpu:.3f} cpu) = "
             f"{1 / cpu:.0f} checks/s cpu  ({hits} with env contact)"
+        )
+        torsos = np.array([t for t, _ in postures])
+        qs = np.array([q for _, q in postures])
+        with Clock() as c:
+            _, env = checker.check_batch(torsos, qs, np.broadcast_to(stance, (len(postures), 4)))
+        print(
+            f"  check_batch {cls.name:8s}: {1e3 * c.wall / len(postures):.3f} ms/config wall "
+            f"({1e3 * c.cpu / len(postures):.3f} cpu)  ({int(env.sum())} with env contact)"
         )
         checker.close()
     with Clock() as c:

@@ -54,7 +54,9 @@ class FclChecker(SceneChecker):
             fcl.Sphere(1e-7), fcl.Transform()
         )  # a point, for centre distances
 
-    def _set_poses(self, idx: np.ndarray, poses: np.ndarray) -> None:
+    def _set_poses(
+        self, idx: np.ndarray, poses: np.ndarray, quats: np.ndarray | None = None
+    ) -> None:
         for k, t in zip(idx, poses, strict=True):
             self.objs[k].setTransform(fcl.Transform(t[:3, :3], t[:3, 3]))
 

@@ -17,6 +17,7 @@ from quadnav.robot.urdf import Shape
 
 class PybulletChecker(SceneChecker):
     name = "pybullet"
+    wants_quats = True
 
     def __init__(self, robot, world, **params) -> None:
         super().__init__(robot, world, **params)
@@ -70,8 +71,11 @@ class PybulletChecker(SceneChecker):
             pb.GEOM_MESH, vertices=np.asarray(s.mesh.vertices).tolist(), physicsClientId=cid
         )
 
-    def _set_poses(self, idx: np.ndarray, poses: np.ndarray) -> None:
-        quats = matrix_to_quat(poses[:, :3, :3])
+    def _set_poses(
+        self, idx: np.ndarray, poses: np.ndarray, quats: np.ndarray | None = None
+    ) -> None:
+        if quats is None:
+            quats = matrix_to_quat(poses[:, :3, :3])
         for k, t, qu in zip(idx, poses, quats, strict=True):
             pb.resetBasePositionAndOrientation(
                 self.bodies[k], t[:3, 3], qu, physicsClientId=self.client

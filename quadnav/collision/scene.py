@@ -28,6 +28,7 @@ import trimesh
 from quadnav.collision.base import CollisionChecker, CollisionReport
 from quadnav.errors import ConfigError
 from quadnav.robot.model import RobotModel
+from quadnav.robot.transforms import matrix_to_quat
 from quadnav.robot.urdf import Shape
 from quadnav.world.world import World
 
@@ -131,6 +132,7 @@ class SceneChecker(CollisionChecker):
     """
 
     name = "scene"
+    wants_quats = False  # _set_poses takes quaternions (check_batch converts them in bulk)
 
     def __init__(
         self,
@@ -197,8 +199,11 @@ class SceneChecker(CollisionChecker):
     # ----- what a backend implements ----------------------------------------------------
 
     @abstractmethod
-    def _set_poses(self, idx: np.ndarray, poses: np.ndarray) -> None:
-        """Move objects ``idx`` to world transforms ``poses (len(idx), 4, 4)``."""
+    def _set_poses(
+        self, idx: np.ndarray, poses: np.ndarray, quats: np.ndarray | None = None
+    ) -> None:
+        """Move objects ``idx`` to world transforms ``poses (len(idx), 4, 4)``; ``quats``
+        (xyzw, ``(len(idx), 4)``) are their rotations when the caller has them already."""
 
     @abstractmethod
     def _pair_depths(self, pairs: np.ndarray) -> np.ndarray:
@@ -265,6 +270,8 @@ class SceneChecker(CollisionChecker):
         margin = self.contact_margin
         top = self.fine_height.max_near(centres[..., :2], r + margin + _EPS)
         near = bottom - top <= margin + _EPS  # (n, n_obj)
+        # rotations as quaternions, for backends that want them: one vectorised conversion
+        quats = matrix_to_quat(poses[..., :3, :3]) if self.wants_quats else None
         foot = self.obj_foot_limb >= 0
         if np.any(foot):
             limb = np.where(foot, self.obj_foot_limb, 0)
@@ -294,7 +301,9 @@ class SceneChecker(CollisionChecker):
             pairs = self.obj_pairs[self_mask[i]]
             if not len(objs) and not len(pairs):
                 continue
-            report = self._narrow(poses[i], centres[i], pairs, objs, stances[i])
+            report = self._narrow(
+                poses[i], centres[i], pairs, objs, stances[i], None if quats is None else quats[i]
+            )
             self_col[i], env_col[i] = report.self_collision, report.env_collision
             for o, d in report.extras["object_env_distance"].items():
                 if planted[i, o]:
@@ -332,12 +341,14 @@ class SceneChecker(CollisionChecker):
         self_cand: np.ndarray,
         near: np.ndarray,
         stance: np.ndarray,
+        quats: np.ndarray | None = None,
     ) -> CollisionReport:
         """The backend's exact queries on the broad phase's survivors: object pairs
-        ``self_cand (m, 2)`` and objects ``near`` the world, for one configuration."""
+        ``self_cand (m, 2)`` and objects ``near`` the world, for one configuration
+        (``quats``: every object's rotation as a quaternion, if already known)."""
         moved = np.union1d(self_cand.reshape(-1), near)
         if len(moved):
-            self._set_poses(moved, poses[moved])
+            self._set_poses(moved, poses[moved], None if quats is None else quats[moved])
         self_pairs: set[tuple[str, str]] = set()
         names = self.robot.link_names
         depth_self = self._pair_depths(self_cand) if len(self_cand) else np.zeros(0)

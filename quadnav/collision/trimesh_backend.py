@@ -48,7 +48,9 @@ class TrimeshChecker(SceneChecker):
         self.probe.add_object("p", trimesh.creation.icosphere(subdivisions=0, radius=1e-7))
         self._centre: dict[int, np.ndarray] = {}
 
-    def _set_poses(self, idx: np.ndarray, poses: np.ndarray) -> None:
+    def _set_poses(
+        self, idx: np.ndarray, poses: np.ndarray, quats: np.ndarray | None = None
+    ) -> None:
         for k, t in zip(idx, poses, strict=True):
             self.managers[k].set_transform(str(k), t)
             self._centre[int(k)] = t[:3, 3]

@@ -100,7 +100,7 @@ class CrawlGait(Gait):
         shift_speed: float = 0.25,
         shift_min_duration_s: float = 0.4,
         max_rotation_rate: float = 0.5,
-        support_margin: float = 0.05,
+        support_margin: float | None = None,
         swing_clearance: float = 0.05,
         max_step_height: float = 0.3,
         height_window: float = 0.2,
@@ -125,7 +125,7 @@ class CrawlGait(Gait):
                 raise ConfigError(f"gait.{key}={value}: must be a number > 0")
         nonneg = {
             "step_height": 0.0 if step_height is None else step_height,  # None: the robot's
-            "support_margin": support_margin,
+            "support_margin": 0.0 if support_margin is None else support_margin,
             "swing_clearance": swing_clearance,
             "max_step_height": max_step_height,
             "height_window": height_window,
@@ -147,7 +147,8 @@ class CrawlGait(Gait):
         self.shift_speed = float(shift_speed)
         self.shift_min_duration_s = float(shift_min_duration_s)
         self.max_rotation_rate = float(max_rotation_rate)
-        self.support_margin = float(support_margin)
+        # None: the robot's RobotSpec.support_margin (robosimian: 0.05 m)
+        self.support_margin = None if support_margin is None else float(support_margin)
         self.swing_clearance = float(swing_clearance)
         self.max_step_height = float(max_step_height)
         self.height_window = float(height_window)
@@ -195,6 +196,7 @@ class CrawlGait(Gait):
         base = spec.base_state
         nominal_h = float(spec.nominal_height)
         radii = np.asarray(reach.range_radius, dtype=np.float64)
+        shrink = self.support_margin if self.support_margin is not None else spec.support_margin
         feet = np.asarray(plan.initial, dtype=np.float64)
         xy, yaw = fit_torso_xy_yaw(feet[:, :2], base)
         z = float(self._ground(maps, xy, float(feet[:, 2].mean()))[0]) + nominal_h
@@ -204,7 +206,7 @@ class CrawlGait(Gait):
             leg, before, after = int(plan.legs[k]), plan.before(k), plan.stances[k]
             _, heading = fit_torso_xy_yaw(after[:, :2], base)
             heading = yaw + np.angle(np.exp(1j * (heading - yaw)))  # continuous heading
-            target = torso_target(before, after, leg, heading, base, radii, self.support_margin)
+            target = torso_target(before, after, leg, heading, base, radii, shrink)
             z = float(self._ground(maps, target.xy, float(before[:, 2].mean()))[0]) + nominal_h
             centre = np.array([*target.xy, z])
             serve = np.vstack([before, after[leg - 1]])

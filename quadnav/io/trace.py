@@ -23,13 +23,13 @@ MCAP file, whatever failed while it was written. Topic names and frames are in
 from __future__ import annotations
 
 import base64
-import json
 import logging
 import os
 from pathlib import Path
 from typing import Any
 
 import numpy as np
+import orjson
 from mcap.writer import Writer
 from omegaconf import DictConfig, OmegaConf
 from scipy.spatial.transform import Rotation
@@ -38,6 +38,7 @@ from quadnav.io import trace_topics as T
 from quadnav.io.foxglove_schemas import schema_bytes
 
 log = logging.getLogger(__name__)
+_NUMPY = orjson.OPT_SERIALIZE_NUMPY  # numpy scalars and arrays in a message serialise as numbers
 
 NS = 1_000_000_000
 IDENTITY_Q = (0.0, 0.0, 0.0, 1.0)
@@ -151,9 +152,8 @@ class TraceWriter:
         channel = self._channel(name, schema)
         seq = self._seq.get(name, 0)
         ns = to_ns(t)
-        self._writer.add_message(
-            channel, ns, json.dumps(message, separators=(",", ":")).encode(), ns, seq
-        )
+        # orjson: ~15x faster than json.dumps here, and /tf alone is ~1 M transforms a run
+        self._writer.add_message(channel, ns, orjson.dumps(message, option=_NUMPY), ns, seq)
         self._seq[name] = seq + 1
         self.counts[name] = self.counts.get(name, 0) + 1
 
@@ -415,6 +415,9 @@ def _torso_size(spec) -> tuple[float, float, float]:
         return (0.4, 0.25, 0.12)
 
 
+_FK_CHUNK = 500  # ticks whose forward kinematics are computed in one vectorised call
+
+
 def _write_motion(trace: TraceWriter, state, cfg=None) -> None:
     motion = getattr(state, "motion", None)
     if motion is None or motion.n_ticks == 0:
@@ -425,35 +428,52 @@ def _write_motion(trace: TraceWriter, state, cfg=None) -> None:
         joint_names = tuple(f"joint_{j}" for j in range(motion.joints.shape[1]))
     links = tuple(getattr(robot, "link_names", ())) if robot is not None else ()
     times = motion.times
-    for k in range(motion.n_ticks):
-        t = float(times[k])
-        torso = np.asarray(motion.torso[k], dtype=float)
-        q = np.asarray(motion.joints[k], dtype=float)
-        trace.write(T.TF, t, {"transforms": _transforms(t, torso, robot, q, links)})
-        joints = [{"name": n, "position": float(v)} for n, v in zip(joint_names, q, strict=False)]
-        trace.write(T.JOINT_STATES, t, {"timestamp": stamp(t), "joints": joints})
-        trace.write(T.FEET, t, _feet_update(t, motion.feet[k], motion.stance[k]))
-        trace.write(T.METRICS, t, _metrics(t, k, motion))
+    torsos = np.asarray(motion.torso, dtype=float)
+    qs = np.asarray(motion.joints, dtype=float)
+    for first in range(0, motion.n_ticks, _FK_CHUNK):
+        chunk = slice(first, first + _FK_CHUNK)
+        # forward kinematics of a chunk of ticks in one batched call
+        rel = (
+            _relative_link_poses(robot, torsos[chunk], qs[chunk])
+            if robot is not None and len(links) > 1
+            else None
+        )
+        rel_rows = None if rel is None else rel.tolist()  # plain floats: cheap dicts below
+        for j in range(len(torsos[chunk])):
+            k = first + j
+            t = float(times[k])
+            link_rel = None if rel is None else rel_rows[j]
+            trace.write(T.TF, t, {"transforms": _transforms(t, torsos[k], link_rel, links)})
+            joints = [
+                {"name": n, "position": float(v)} for n, v in zip(joint_names, qs[k], strict=False)
+            ]
+            trace.write(T.JOINT_STATES, t, {"timestamp": stamp(t), "joints": joints})
+            trace.write(T.FEET, t, _feet_update(t, motion.feet[k], motion.stance[k]))
+            trace.write(T.METRICS, t, _metrics(t, k, motion))
 
 
 def _transforms(
-    t: float,
-    torso: np.ndarray,
-    robot,
-    q: np.ndarray,
-    links: tuple[str, ...],
-    world: str = T.WORLD_FRAME,
-    prefix: str = "",
+    t: float, torso: np.ndarray, rel: list | None, links: tuple[str, ...]
 ) -> list[dict]:
-    """world -> base_link -> every link at ``t``; frames other than ``world`` get ``prefix``."""
+    """world -> base_link -> every link at ``t``; ``rel``: the links' poses in the torso frame.
+
+    The hot loop of a trace (one dict per link per tick), so written out inline.
+    """
     ts = stamp(t)
-    base = prefix + T.BASE_FRAME
-    out = [_transform(ts, world, base, torso[:3], torso[3:7])]
-    if robot is None or len(links) < 2:
+    out = [_transform(ts, T.WORLD_FRAME, T.BASE_FRAME, torso[:3], torso[3:7])]
+    if rel is None:
         return out
-    rel = relative_poses(torso, np.asarray(robot.link_poses(torso, q), dtype=float))
-    for name, p in zip(links[1:], rel[1:], strict=False):  # links[0] is the torso: base_link itself
-        out.append(_transform(ts, base, prefix + name, p[:3], p[3:7]))
+    base = T.BASE_FRAME
+    out += [
+        {
+            "timestamp": ts,
+            "parent_frame_id": base,
+            "child_frame_id": name,
+            "translation": {"x": p[0], "y": p[1], "z": p[2]},
+            "rotation": {"x": p[3], "y": p[4], "z": p[5], "w": p[6]},
+        }
+        for name, p in zip(links[1:], rel[1:], strict=False)  # links[0] is the torso itself
+    ]
     return out
 
 
@@ -511,9 +531,6 @@ def sim_ticks(sim_t: np.ndarray, motion_dt: float) -> np.ndarray:
     return np.unique(np.r_[idx, len(sim_t) - 1])
 
 
-_SIM_CHUNK = 500  # ticks whose forward kinematics are computed in one vectorised call
-
-
 def _write_sim(trace: TraceWriter, state, cfg=None) -> None:
     """The physics replay as a second robot (``sim/`` frames), its contacts and its errors."""
     sim = getattr(state, "sim", None) or {}
@@ -539,8 +556,8 @@ def _write_sim(trace: TraceWriter, state, cfg=None) -> None:
     contacts = np.asarray(rec["contacts"], dtype=bool)[idx]
     force = np.asarray(rec["contact_force"], dtype=float)[idx]
     base = T.SIM_BASE_FRAME
-    for first in range(0, len(idx), _SIM_CHUNK):
-        chunk = slice(first, first + _SIM_CHUNK)
+    for first in range(0, len(idx), _FK_CHUNK):
+        chunk = slice(first, first + _FK_CHUNK)
         rel = (
             _relative_link_poses(robot, torso[chunk], q[chunk])
             if robot is not None and len(links) > 1

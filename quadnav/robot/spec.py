@@ -43,6 +43,7 @@ class RobotSpec:
     stability_target: float | None = None  # support margin that costs nothing (m); robosimian 0.25
     step_height: float | None = None  # the crawl's swing apex above the chord (m); robosimian 0.12
     vertical_range: float | None = None  # crawl torso rotation: foot's vertical range (m); 0.25
+    support_margin: float | None = None  # crawl: support triangle shrunk by this (m); 0.05
 
     def __post_init__(self) -> None:
         for key, value in _scaled(self).items():
@@ -78,14 +79,15 @@ def square_stance_margin(base_state: np.ndarray) -> float:
 def _scaled(spec: RobotSpec) -> dict[str, float]:
     """Robosimian's values (the report's) scaled to another robot, for specs that omit them:
     dL, the swing apex and the vertical range by the nominal height (0.175, 0.12 and 0.25 at
-    0.65 m), the stability
-    target by the base state's support margin (0.25 of robosimian's 0.30)."""
+    0.65 m), the stability target and the crawl's support shrink by the base state's support
+    margin (0.25 and 0.05 of robosimian's 0.30)."""
     h = float(spec.nominal_height)
     return {
         "step_length": 0.175 / 0.65 * h,
         "stability_target": 0.25 / 0.30 * square_stance_margin(spec.base_state),
         "step_height": 0.12 / 0.65 * h,
         "vertical_range": 0.25 / 0.65 * h,
+        "support_margin": 0.05 / 0.30 * square_stance_margin(spec.base_state),
     }
 
 

@@ -15,7 +15,8 @@ A spec file looks like::
     step_length: 0.175             # optional robot-scaled defaults (m) of the planner/gait configs'
     stability_target: 0.25         # nulls: dL, the step planner's margin target, the swing apex;
     step_height: 0.12              # missing ones are robosimian's scaled to the robot (spec.py)
-    vertical_range: 0.25           # (and the crawl torso rotation's vertical foot range)
+    vertical_range: 0.25           # (and the crawl torso rotation's vertical foot range,
+    support_margin: 0.05           # and the crawl's support-triangle shrink)
 
 Every problem is an ``InputError`` naming the file and the key.
 """
@@ -36,7 +37,7 @@ from quadnav.robot.urdf import MOVABLE, Urdf, read_urdf
 
 PYBULLET_DATA = "pybullet_data://"
 # optional lengths (m) the planner and gait configs take when theirs are null
-SCALE_KEYS = ("step_length", "stability_target", "step_height", "vertical_range")
+SCALE_KEYS = ("step_length", "stability_target", "step_height", "vertical_range", "support_margin")
 
 
 @dataclass(eq=False)

@@ -14,6 +14,7 @@ step_length: 0.08          # step planner dL (m): half the 0.16 m foot reach
 stability_target: 0.06     # step planner: margins above this cost nothing (m); the base state's is 0.071
 step_height: 0.05          # crawl swing apex above the chord (m): ~0.12 x 0.269/0.65
 vertical_range: 0.10       # crawl torso rotation: a foot's vertical range (m): ~0.25 x 0.269/0.65
+support_margin: 0.012     # crawl: support triangle shrunk by this (m): 0.05 x 0.071/0.30 (robosimian's share)
 limbs:
   - number: 1
     joints: [FL_hip_joint, FL_upper_joint, FL_lower_joint]

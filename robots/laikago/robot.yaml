@@ -16,6 +16,7 @@ step_length: 0.08          # step planner dL (m): ~0.175 x 0.309/0.65, 40% of th
 stability_target: 0.055    # step planner: margins above this cost nothing (m); the base state's is 0.068
 step_height: 0.06          # crawl swing apex above the chord (m): ~0.12 x 0.309/0.65
 vertical_range: 0.12       # crawl torso rotation: a foot's vertical range (m): ~0.25 x 0.309/0.65
+support_margin: 0.011     # crawl: support triangle shrunk by this (m): 0.05 x 0.068/0.30 (robosimian's share)
 limbs:
   - number: 1
     joints: [FL_hip_motor_2_chassis_joint, FL_upper_leg_2_hip_motor_joint, FL_lower_leg_2_upper_leg_joint]

@@ -229,6 +229,7 @@ def robot_yaml() -> str:
         "stability_target: 0.25         # step planner: margins above this cost nothing (m)",
         "step_height: 0.12              # crawl swing apex above the chord (m)",
         "vertical_range: 0.25           # crawl torso rotation: a foot's vertical range (m)",
+        "support_margin: 0.05           # crawl: the support triangle is shrunk by this (m)",
         "limbs:",
     ]
     for number, (sx, sy) in LIMBS.items():

@@ -11,6 +11,7 @@ step_length: 0.175             # step planner dL (m)
 stability_target: 0.25         # step planner: margins above this cost nothing (m)
 step_height: 0.12              # crawl swing apex above the chord (m)
 vertical_range: 0.25           # crawl torso rotation: a foot's vertical range (m)
+support_margin: 0.05           # crawl: the support triangle is shrunk by this (m)
 limbs:
   - number: 1
     joints: [limb1_shoulder_yaw, limb1_shoulder_pitch, limb1_upper_roll, limb1_elbow, limb1_lower_roll, limb1_wrist_pitch, limb1_wrist_yaw]

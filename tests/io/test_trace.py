@@ -163,7 +163,9 @@ def test_exception_mid_write_leaves_finished_trace(tmp_path, full_state):
         write_trace(tmp_path / "trace.mcap", CFG, full_state)
     summary, msgs, _, metadata = read_trace(tmp_path / "trace.mcap")
     check_schemas(summary)
-    assert len(msgs["/tf"]) == 4  # what was written before the failure is kept
+    # forward kinematics runs in chunks of ticks, so the failing chunk's /tf is not written;
+    # everything written before it (maps, scene) is kept
+    assert len(msgs.get("/tf", [])) < full_state.motion.n_ticks
     assert "/map/height" in msgs and "/scene/footsteps" in msgs
     assert "physics client" in metadata["quadnav.errors"]["0"]
     assert not (tmp_path / "trace.mcap.tmp").exists()

@@ -24,3 +24,5 @@ max_expansions: 500000   # expansion budget; then status no_body_path
 time_budget_s: 20.0      # wall-clock budget of one plan (seconds); then no_body_path (load-dependent:
                          # max_expansions is the reproducible limit)
 max_lattice_states: 20000000  # refuse bigger lattices (memory: ~40 bytes per state)
+lattice_bound_max_states: 3000000  # heuristic=lattice refuses, auto stays terrain above this many
+                                   # states (the exact bound's graph: ~300 bytes per state)

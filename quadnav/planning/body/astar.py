@@ -40,7 +40,7 @@ all return the same optimal cost; they differ in expansions and in set-up time):
   path itself; that Dijkstra costs about as much as the rest of the plan together.
 - ``auto`` (default): ``terrain`` for up to ``auto_expansions`` expansions, enough on open
   ground; a search not done by then restarts with ``lattice``. The reported expansions are
-  the two searches' sum.
+  the two searches' sum. (On a lattice above ``lattice_bound_max_states`` it is ``terrain``.)
 """
 
 from __future__ import annotations
@@ -96,6 +96,7 @@ class AStarBodyPlannerConfig(StateCostConfig):
     heuristic: str = "auto"  # report (Algorithm 3), terrain, lattice or auto: see the docstring
     auto_expansions: int = 250  # heuristic=auto: terrain-bound expansions before the exact bound
     max_lattice_states: int = 20_000_000  # refuse lattices bigger than this (memory)
+    lattice_bound_max_states: int = 3_000_000  # the exact bound's graph: ~300 bytes per state
 
     def __post_init__(self) -> None:
         super().__post_init__()
@@ -114,6 +115,7 @@ class AStarBodyPlannerConfig(StateCostConfig):
         check_number("time_budget_s", self.time_budget_s, "seconds")
         check_number("auto_expansions", self.auto_expansions, "expansions", strict=False)
         self.auto_expansions = int(self.auto_expansions)
+        check_number("lattice_bound_max_states", self.lattice_bound_max_states, "states")
         if self.heuristic not in HEURISTICS:
             raise ConfigError(
                 f"planner.body.heuristic={self.heuristic}: must be one of {', '.join(HEURISTICS)}"
@@ -216,6 +218,13 @@ class AStarBodyPlanner(BodyPlanner):
                 f"planner.body: the lattice has {lat.size} states > max_lattice_states="
                 f"{cfg.max_lattice_states}; raise dx, dy or dyaw_deg, or max_lattice_states"
             )
+        exact_fits = lat.size <= cfg.lattice_bound_max_states
+        if cfg.heuristic == "lattice" and not exact_fits:
+            raise ConfigError(
+                f"planner.body: the lattice has {lat.size} states > lattice_bound_max_states="
+                f"{cfg.lattice_bound_max_states} (the exact bound's graph would not fit in "
+                "memory); use heuristic=auto or terrain, or coarsen the lattice"
+            )
         err = self._goal_error(lat, goal)
         if err.min() >= cfg.goal_threshold:
             raise StageFailure(
@@ -253,9 +262,11 @@ class AStarBodyPlanner(BodyPlanner):
             left_s = max(cfg.time_budget_s - (time.perf_counter() - t0), 0.0)
             return astar(s0, moves, h, is_goal, lat.size, max_expansions, left_s)
 
-        if bounded and cfg.heuristic == "auto" and cfg.max_expansions > cfg.auto_expansions:
+        switch = exact_fits and cfg.max_expansions > cfg.auto_expansions
+        if bounded and cfg.heuristic == "auto" and switch:
             # the cheap terrain bound first; a search it does not finish soon restarts with
-            # the exact bound (both optimal: the same cost, far fewer expansions in all)
+            # the exact bound (both optimal: the same cost, far fewer expansions in all;
+            # on a lattice too big for the exact bound, auto is terrain)
             result = search(h, cfg.auto_expansions)
             if result.status == EXPANSION_BUDGET:
                 spent = result.expansions

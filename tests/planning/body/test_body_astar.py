@@ -139,6 +139,18 @@ def test_lattice_bound_is_the_exact_cost_to_go(obstacle_maps):
     assert bound[lat.index_of(START)] == pytest.approx(path.cost, abs=1e-6)  # (the floors)
 
 
+def test_lattice_bound_memory_limit(obstacle_maps):
+    with pytest.raises(ConfigError, match="lattice_bound_max_states=1000"):
+        AStarBodyPlanner(heuristic="lattice", lattice_bound_max_states=1000).plan(
+            obstacle_maps, REGION, BASE, START, GOAL
+        )
+    # auto keeps the terrain bound instead: the same optimal cost
+    small = AStarBodyPlanner(lattice_bound_max_states=1000, auto_expansions=5)
+    path = small.plan(obstacle_maps, REGION, BASE, START, GOAL)
+    terrain = AStarBodyPlanner(heuristic="terrain").plan(obstacle_maps, REGION, BASE, START, GOAL)
+    assert path.cost == terrain.cost and path.expansions == terrain.expansions
+
+
 def test_invalid_start_and_goal(obstacle_maps):
     planner = AStarBodyPlanner()
     with pytest.raises(StageFailure, match="start pose") as info:
