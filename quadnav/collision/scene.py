@@ -37,6 +37,36 @@ _EPS = 1e-4  # metres: the batched broad phase errs this far toward asking the b
 _CACHE_MOVE = 2e-3  # metres: a planted foot's known distance is reused while it moved less
 
 
+def cover_spheres(shape: Shape) -> tuple[np.ndarray, np.ndarray]:
+    """Spheres whose union holds ``shape``: centres ``(k, 3)`` in the shape frame, radii ``(k,)``.
+
+    A long link's single bounding sphere reaches far past its surface (a shin's hangs
+    down to the ground); slices along the longest axis, each in its own sphere, stay close
+    to it, so the environment broad phase excludes far more. Spheres are themselves.
+    """
+    if shape.kind == "sphere":
+        return np.zeros((1, 3)), np.array([shape.size[0]])
+    if shape.kind == "cylinder":  # along its z axis
+        rho, length = float(shape.size[0]), float(shape.size[1])
+        k = int(np.clip(np.ceil(length / max(2.0 * rho, 1e-9)), 1, 8))
+        z = -0.5 * length + (np.arange(k) + 0.5) * length / k
+        centres = np.column_stack([np.zeros(k), np.zeros(k), z])
+        return centres, np.full(k, float(np.hypot(rho, 0.5 * length / k)))
+    if shape.kind == "box":
+        lo, hi = -0.5 * np.asarray(shape.size, dtype=np.float64), 0.5 * np.asarray(shape.size)
+    else:  # a convex hull lies in its bounding box
+        lo, hi = np.asarray(shape.mesh.bounds[0]), np.asarray(shape.mesh.bounds[1])
+    ext = hi - lo
+    axis = int(np.argmax(ext))
+    second = float(np.sort(ext)[-2])
+    k = int(np.clip(np.ceil(ext[axis] / max(second, 1e-9)), 1, 8))
+    piece = ext.copy()
+    piece[axis] = ext[axis] / k
+    centres = np.tile(0.5 * (lo + hi), (k, 1))
+    centres[:, axis] = lo[axis] + (np.arange(k) + 0.5) * piece[axis]
+    return centres, np.full(k, 0.5 * float(np.linalg.norm(piece)))
+
+
 class HeightBound:
     """Upper bound of the world's height on a grid: max z of the triangles over each cell."""
 
@@ -195,6 +225,13 @@ class SceneChecker(CollisionChecker):
         self.obj_foot_limb = np.array(
             [self.limb_of_foot.get(int(link), -1) for link in self.obj_link], dtype=int
         )
+        covers = [cover_spheres(shape) for _, shape in self.objects]
+        self.cover_obj = np.concatenate([np.full(len(r), k) for k, (_, r) in enumerate(covers)])
+        self.cover_start = np.cumsum([0] + [len(r) for _, r in covers])[:-1]
+        self.cover_local = np.concatenate(
+            [np.column_stack([c, np.ones(len(c))]) for c, _ in covers]
+        )[:, :, None]
+        self.cover_radius = np.concatenate([r for _, r in covers])
 
     # ----- what a backend implements ----------------------------------------------------
 
@@ -237,10 +274,10 @@ class SceneChecker(CollisionChecker):
         most of them without the backend, conservatively, so the verdicts are ``check``'s:
 
         - self: the object pairs' bounding spheres overlap (as in ``check``);
-        - environment: an object whose bounding sphere clears the world's height bound
-          within its radius (plus the margin) by more than ``contact_margin`` cannot touch
-          it (``check`` asks the backend up to ``distance_horizon``, for distances this does
-          not report);
+        - environment: an object whose cover spheres (``cover_spheres``) all clear the
+          world's height bound within their radius (plus the margin) by more than
+          ``contact_margin`` cannot touch it (``check`` asks the backend up to
+          ``distance_horizon``, for distances this does not report);
         - a stance foot's sphere that is above all world geometry within its radius plus
           the horizon, sunk at most ``stance_tolerance`` into it, is excused for sure
           (no world point above its centre is in the backends' query range, so they sign
@@ -268,8 +305,12 @@ class SceneChecker(CollisionChecker):
         r = self.obj_radius
         bottom = centres[..., 2] - r
         margin = self.contact_margin
-        top = self.fine_height.max_near(centres[..., :2], r + margin + _EPS)
-        near = bottom - top <= margin + _EPS  # (n, n_obj)
+        # environment: each object's cover spheres against the height bound
+        cover = (poses[:, self.cover_obj] @ self.cover_local)[..., :3, 0]  # (n, n_cover, 3)
+        rc = self.cover_radius
+        top = self.fine_height.max_near(cover[..., :2], rc + margin + _EPS)
+        near_cover = cover[..., 2] - rc - top <= margin + _EPS
+        near = np.logical_or.reduceat(near_cover, self.cover_start, axis=1)  # (n, n_obj)
         # rotations as quaternions, for backends that want them: one vectorised conversion
         quats = matrix_to_quat(poses[..., :3, :3]) if self.wants_quats else None
         foot = self.obj_foot_limb >= 0
