@@ -48,7 +48,7 @@ class ScatterList:
         )
 
     def nearest(self, xy: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """(distance, index) of the foothold nearest to each point of ``xy`` (``(2,)`` or ``(n, 2)``)."""
+        """(distance, index) of the foothold nearest to each point of ``xy`` (2,) or (n, 2)."""
         return self.tree.query(np.asarray(xy, float))
 
     # pickling: the KD-tree is derived state, rebuilt on load
@@ -72,7 +72,7 @@ class ScatterList:
 def build_scatter(
     height: GridMap, cost: GridMap, granularity: float = 0.1, max_cost: float = 0.9
 ) -> ScatterList:
-    """Footholds on a ``granularity`` grid over the map, leaving out unknown height and cost above ``max_cost``.
+    """Footholds on a ``granularity`` grid, leaving out unknown height and cost above ``max_cost``.
 
     The grid starts at the map's origin, so footholds sit on cell centres when the
     granularity is a multiple of the resolution.

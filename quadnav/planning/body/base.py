@@ -32,10 +32,10 @@ class BodyPlanner(ABC):
     ``plan`` receives the TerrainMaps (it reads the ``cost`` map, and the ``height`` map for
     what the cost map cannot see, such as feet spread over heights no leg spans), the world
     ``region``, the robot's ``base_state`` ``(4, 2)`` (nominal feet in the torso frame) and
-    the ``start`` and ``goal`` poses, and returns a BodyPath. Raises ``StageFailure`` with status ``invalid_start`` or
-    ``invalid_goal`` when a pose's feet are untraversable, ``no_body_path`` when the search
-    ends without reaching the goal (budget spent or space exhausted), with ``hl_search_s``
-    and ``hl_expansions`` in its metrics.
+    the ``start`` and ``goal`` poses, and returns a BodyPath. Raises ``StageFailure`` with
+    status ``invalid_start`` or ``invalid_goal`` when a pose's feet are untraversable, and
+    ``no_body_path`` when the search ends without reaching the goal (budget spent or space
+    exhausted), with ``hl_search_s`` and ``hl_expansions`` in its metrics.
     """
 
     @abstractmethod
