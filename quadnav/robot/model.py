@@ -35,6 +35,9 @@ from quadnav.robot.transforms import (
 from quadnav.robot.urdf import MOVABLE, Shape
 
 EZ = np.array([0.0, 0.0, 1.0])
+# ik_batch's coarse pass solves every this many ticks from the seed; the fine pass starts
+# each tick from the coarse answer at or before it (at most this many ticks away)
+_COARSE_STRIDE = 8
 
 
 class RobotModel:
@@ -205,15 +208,17 @@ class RobotModel:
         ``foot_quats (n, 4, 4)`` or None (as in ``ik``), ``seed (n_joints,)``.
 
         Returns ``q (n, n_joints)``, ``ok (n,)`` and ``residual (n,)`` (metres), each tick
-        as good as a sequential ``ik`` would make it. Every tick starts from ``seed``
-        (default the nominal posture) in one batched DLS solve, which costs a fraction of
-        ``n`` separate calls (the solver's cost is numpy overhead, not arithmetic). Then,
-        with ``refine``, a second batched pass seeds each tick from its predecessor's answer
-        (tick 0 from ``seed``), so consecutive postures lie close together on the redundant
-        limbs' self-motion manifold, as a tick-by-tick solve would leave them. Ticks still
-        failing are re-solved one by one with ``ik`` from the last good answer before them
-        (which retries from the nominal posture). Never raises for unreachable or non-finite
-        targets: such ticks come back with ``ok`` False.
+        as good as a sequential ``ik`` would make it. Batched DLS solves cost a fraction
+        of ``n`` separate calls (the solver's cost is numpy overhead, not arithmetic), and
+        the warm start keeps consecutive postures as close together on the redundant limbs'
+        self-motion manifold as a tick-by-tick solve leaves them: with ``refine`` (default)
+        a coarse pass solves every 8th tick from ``seed`` (default the nominal posture),
+        then a fine pass solves every tick from the coarse answer at or before it, a few
+        ticks (millimetres) away. Without ``refine`` (or for short batches) every tick
+        starts from ``seed`` (short batches then get a second pass seeded from the previous
+        tick's answer). Ticks still failing are re-solved one by one with ``ik`` from the
+        last good answer before them (which retries from the nominal posture). Never raises
+        for unreachable or non-finite targets: such ticks come back with ``ok`` False.
         """
         torsos = np.asarray(torsos, dtype=np.float64).reshape(-1, 7)
         n = len(torsos)
@@ -251,15 +256,23 @@ class RobotModel:
                 else:
                     world = quat_to_matrix(quats[rows])
                 rotations = rot_t[:, None] @ world
-            qb, okb, resb = self._solve_batch(
-                targets, rotations, np.broadcast_to(q0, (len(rows), nj))
-            )
-            if refine and len(rows) > 1:
-                # seed each tick from the previous tick's answer (the first from ``seed``)
-                seeds = np.vstack([q0[None], qb[:-1]])
-                qr, okr, resr = self._solve_batch(targets, rotations, seeds)
-                take = okr | ~okb
-                qb[take], okb[take], resb[take] = qr[take], okr[take], resr[take]
+            m = len(rows)
+            start = np.broadcast_to(q0, (m, nj))
+            if refine and m > 2 * _COARSE_STRIDE:
+                sub = np.arange(0, m, _COARSE_STRIDE)
+                q_sub, _, _ = self._solve_batch(
+                    targets[sub], None if rotations is None else rotations[sub], start[sub]
+                )
+                seeds = q_sub[np.arange(m) // _COARSE_STRIDE]
+                qb, okb, resb = self._solve_batch(targets, rotations, seeds)
+            else:
+                qb, okb, resb = self._solve_batch(targets, rotations, start)
+                if refine and m > 1:
+                    # seed each tick from the previous tick's answer (the first from ``seed``)
+                    seeds = np.vstack([q0[None], qb[:-1]])
+                    qr, okr, resr = self._solve_batch(targets, rotations, seeds)
+                    take = okr | ~okb
+                    qb[take], okb[take], resb[take] = qr[take], okr[take], resr[take]
             q[rows], ok[rows], residual[rows] = qb, okb, resb
         # what is still failing: one by one from the last good answer, as ``ik`` would
         q_prev = q0

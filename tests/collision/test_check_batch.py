@@ -9,7 +9,7 @@ import trimesh
 from quadnav.collision.base import CollisionChecker
 from quadnav.collision.fcl_backend import FclChecker
 from quadnav.collision.pybullet_backend import PybulletChecker
-from quadnav.collision.scene import HeightBound
+from quadnav.collision.scene import HeightBound, cover_spheres
 from quadnav.collision.trimesh_backend import TrimeshChecker
 from quadnav.robot.transforms import yaw_quat
 from quadnav.world.world import World
@@ -138,3 +138,28 @@ def test_max_near_bounds_max_over(world):
         # the block's top is seen from beside it
         top = bound.max_near(np.array([[0.95 + 0.15 + 0.5 * cell, 0.6]]), np.array([cell]))
         assert top[0] == pytest.approx(0.4)
+
+
+@pytest.mark.parametrize("robot", ["robosimian", "laikago", "a1"])
+def test_cover_spheres_hold_their_shapes(models, robot):
+    """Every surface point of every collision primitive lies in one of its cover spheres,
+    and long links get more than one (tighter than the bounding sphere)."""
+    sliced = 0
+    for shapes in models(robot).link_shapes():
+        for shape in shapes:
+            centres, radii = cover_spheres(shape)
+            if shape.kind != "mesh":  # (a hull's pieces are boxes, not the hull's own sphere)
+                assert np.all(radii <= shape.bounding_radius + 1e-12)
+            sliced += len(radii) > 1
+            if shape.kind == "sphere":
+                continue
+            if shape.kind == "box":
+                mesh = trimesh.creation.box(extents=shape.size)
+            elif shape.kind == "cylinder":
+                mesh = trimesh.creation.cylinder(shape.size[0], shape.size[1], sections=64)
+            else:
+                mesh = shape.mesh
+            pts = np.vstack([mesh.vertices, mesh.sample(300, seed=0)])
+            gap = np.linalg.norm(pts[:, None] - centres[None], axis=-1) - radii[None]
+            assert np.all(gap.min(axis=1) <= 1e-9)
+    assert sliced > 0

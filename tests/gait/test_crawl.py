@@ -30,7 +30,7 @@ def test_torso_target_inside_support_triangle_for_every_step_of_the_flat_world(r
         triangle = polygon_of(plan.before(point.step)[stay, :2])
         assert not point.target.empty
         margin = stability_margins(point.centre[None, :2], triangle)[0]
-        assert margin >= robot.spec.support_margin - 1e-9, point.step  # the gait's null: the robot's
+        assert margin >= robot.spec.support_margin - 1e-9, point.step  # gait null: the robot
         assert point.centre[2] == pytest.approx(robot.spec.nominal_height)
     # the settle puts the torso back over the final stance, 7 m down the road
     assert points[-1].centre[0] == pytest.approx(world.start[0] + 7.0, abs=1e-6)
