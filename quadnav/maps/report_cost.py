@@ -61,6 +61,7 @@ def nan_window_mean(
 # than 0, and normalising noise by its own maximum would turn it into cost 1. 1e-3 degrees
 # (or mm) is far below anything that matters for a foothold.
 NOISE_FLOOR = 1e-3
+_TINY = 1e-20  # degrees: flushed to 0 before the float32 window sums (see _cumulative_difference)
 
 
 def _ratio(total: np.ndarray, count: np.ndarray) -> np.ndarray:
@@ -88,6 +89,10 @@ def _cumulative_difference(
     ny, nx = s0.shape
     padded = np.pad(s0.astype(np.float32), r, mode="constant", constant_values=0.0)
     mean32 = mean.astype(np.float32)
+    # A plane's box-filter means are ~1e-40 instead of 0: subnormal floats, which x86 does
+    # arithmetic on ~5x slower. Far below NOISE_FLOOR, so flush them to 0 first.
+    padded[np.abs(padded) < _TINY] = 0.0
+    mean32[np.abs(mean32) < _TINY] = 0.0
     total = np.zeros(s0.shape, dtype=np.float32)
     tmp = np.empty_like(total)
     # n * n shifted whole-map operations (25 at the defaults), not a loop per cell
