@@ -106,6 +106,7 @@ def _build_problem(cfg) -> str | None:
 
 
 def _one_line(exc: BaseException) -> str:
-    text = str(exc).replace("\n\n", "; ")
+    # Hydra appends its whole search path to a missing option; the options list says enough
+    text = str(exc).split("\nConfig search path:")[0].replace("\n\n", "; ")
     lines = [line.strip() for line in text.splitlines() if line.strip()]
     return " ".join(lines)

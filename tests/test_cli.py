@@ -1,0 +1,73 @@
+"""The ``quadnav`` command end to end: a run directory, and bad input as one clear line."""
+
+from __future__ import annotations
+
+import json
+
+import pytest
+from conftest import run_cli
+
+# (overrides, a fragment the one error line must contain)
+BAD_INPUT = {
+    "unknown world": (["world=nosuch"], "Could not find 'world/nosuch'"),
+    "unknown backend": (["collision=bullet3"], "Could not find 'collision/bullet3'"),
+    "missing mesh": (["world=mesh", "world.path=/no/such/terrain.obj"], "world.path=/no/such"),
+    "start outside": (["world.start=[20,3,0]"], "world.start=[20, 3, ...] lies outside"),
+    "goal outside": (["world.goal=[5,-4,0]"], "world.goal="),
+    "resolution zero": (["heightmap.resolution=0"], "heightmap.resolution=0"),
+    "typo in a key": (["planner.body.dxx=0.1"], "dxx"),
+    "wrong type": (["planner.body.dx=fail"], "planner.body.dx=fail"),
+}
+
+
+@pytest.mark.parametrize("case", BAD_INPUT, ids=list(BAD_INPUT))
+def test_bad_input_ends_with_one_line_naming_the_problem(tmp_path, case):
+    overrides, fragment = BAD_INPUT[case]
+    proc = run_cli(*overrides, f"hydra.run.dir={tmp_path / 'run'}", timeout=120)
+    assert proc.returncode != 0
+    lines = [line for line in proc.stderr.splitlines() if line.strip()]
+    assert len(lines) == 1, proc.stderr
+    assert lines[0].startswith("quadnav: error:") and fragment in lines[0], lines[0]
+    assert "Traceback" not in proc.stderr + proc.stdout
+
+
+@pytest.mark.slow
+def test_maps_run_writes_the_run_directory(tmp_path):
+    out = tmp_path / "run"
+    proc = run_cli(
+        "world=step", "heightmap.resolution=0.05", "stop_after=maps", f"hydra.run.dir={out}"
+    )
+    assert proc.returncode == 0, proc.stderr
+    for name in ("height", "gradient", "cost", "scatter"):
+        assert (out / "maps" / f"{name}.pkl").is_file()
+    assert (out / "figures" / "cost_map.png").is_file() and (out / "trace.mcap").is_file()
+    row = json.loads((out / "result.json").read_text())
+    assert row["status"] == "ok" and row["complete"] and row["world"] == "step"
+    assert row["map_build_s"] > 0 and row["hl_search_s"] is None  # later stages not run
+
+
+def test_unreachable_goal_is_a_status_not_a_crash(tmp_path):
+    """A goal on top of a 0.8 m box: the run ends with a status and exit 1, the row is written."""
+    out = tmp_path / "run"
+    proc = run_cli(
+        "world=obstacle", "world.goal=[4.0,2.6,0.0]", "stop_after=body", f"hydra.run.dir={out}"
+    )
+    assert proc.returncode == 1, proc.stderr
+    row = json.loads((out / "result.json").read_text())
+    assert row["status"] in ("invalid_goal", "no_body_path") and row["failed_stage"] == "body"
+    assert row["message"] and row["map_build_s"] > 0
+    assert "Traceback" not in proc.stderr
+
+
+def test_a_run_dir_holding_another_run_is_refused(tmp_path):
+    out = tmp_path / "run"
+    first = run_cli(
+        "world=step", "heightmap.resolution=0.1", "stop_after=world", f"hydra.run.dir={out}"
+    )
+    assert first.returncode == 0, first.stderr
+    again = run_cli(
+        "world=step", "heightmap.resolution=0.1", "stop_after=world", f"hydra.run.dir={out}"
+    )
+    assert again.returncode == 0 and "skipping" in again.stderr + again.stdout
+    other = run_cli("world=ramp", "stop_after=world", f"hydra.run.dir={out}")
+    assert other.returncode == 2 and "already holds a finished run" in other.stderr
