@@ -5,7 +5,7 @@ from __future__ import annotations
 import json
 
 import pytest
-from conftest import run_cli
+from quadnav_cli import run_cli
 
 # (overrides, a fragment the one error line must contain)
 BAD_INPUT = {
