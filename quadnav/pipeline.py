@@ -187,6 +187,11 @@ def run(cfg: DictConfig, out_dir: str | Path, skip_complete: bool = True) -> dic
         complete = False
         _finish(cfg, state, row, out_dir, complete)
         raise
+    except KeyboardInterrupt:
+        # interrupted: keep what was made (a readable trace), leave the run to be re-run
+        row.update(status="error", failed_stage=stage, message="interrupted")
+        _finish(cfg, state, row, out_dir, complete=False)
+        raise
     except Exception as exc:
         # a bug, not an outcome: recorded, but left incomplete so a re-run tries again
         row.update(status="error", failed_stage=stage, message=f"{type(exc).__name__}: {exc}")

@@ -71,3 +71,24 @@ def test_a_run_dir_holding_another_run_is_refused(tmp_path):
     assert again.returncode == 0 and "skipping" in again.stderr + again.stdout
     other = run_cli("world=ramp", "stop_after=world", f"hydra.run.dir={out}")
     assert other.returncode == 2 and "already holds a finished run" in other.stderr
+
+
+def test_an_interrupted_run_keeps_a_readable_trace_and_reruns(tmp_path, monkeypatch, cfg_factory):
+    """Ctrl-C in the middle of the pipeline: what was made is written, the row is incomplete."""
+    from mcap.reader import make_reader
+
+    from quadnav import pipeline
+    from quadnav.io.results import is_complete
+
+    def interrupted(*args, **kwargs):
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(pipeline, "build_scatter", interrupted)
+    out = tmp_path / "run"
+    with pytest.raises(KeyboardInterrupt):
+        pipeline.run(cfg_factory("world=step", "heightmap.resolution=0.1"), out)
+    row = json.loads((out / "result.json").read_text())
+    assert row["status"] == "error" and row["message"] == "interrupted"
+    assert row["failed_stage"] == "maps" and not is_complete(out)
+    with open(out / "trace.mcap", "rb") as f:
+        assert make_reader(f).get_summary() is not None
