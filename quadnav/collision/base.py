@@ -59,5 +59,5 @@ class CollisionChecker(ABC):
             self_col[i], env_col[i] = report.self_collision, report.env_collision
         return self_col, env_col
 
-    def close(self) -> None:
+    def close(self) -> None:  # noqa: B027 - optional hook: most backends hold nothing to release
         """Release backend resources (physics clients)."""
