@@ -6,6 +6,7 @@ import pytest
 from hydra.core.global_hydra import GlobalHydra
 
 from quadnav.config import compose
+from quadnav.robot.model import RobotModel
 
 
 @pytest.fixture
@@ -17,3 +18,18 @@ def cfg_factory(tmp_path):
 
     yield make
     GlobalHydra.instance().clear()
+
+
+# Robot models shared by the robot and collision tests, built once per session (reading
+# URDFs and sampling the reach costs seconds).
+@pytest.fixture(scope="session")
+def models(tmp_path_factory):
+    cache: dict[str, RobotModel] = {}
+    reach_dir = str(tmp_path_factory.mktemp("reach"))  # never the user's ~/.cache
+
+    def get(name: str) -> RobotModel:
+        if name not in cache:
+            cache[name] = RobotModel(name, reach_cache_dir=reach_dir)
+        return cache[name]
+
+    return get
