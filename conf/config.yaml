@@ -29,6 +29,7 @@ stop_after: null
 
 hydra:
   job:
+    name: quadnav  # the app's name in --help and its log file (quadnav.log), not the module's
     chdir: false
   callbacks:
     progress:  # "jobs done / total, failures so far" on the terminal during sweeps
