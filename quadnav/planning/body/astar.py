@@ -199,19 +199,7 @@ class AStarBodyPlanner(BodyPlanner):
         start = tuple(float(v) for v in start)
         goal = tuple(float(v) for v in goal)
         trav = cfg.traversability(maps, base_state)
-        ends = np.array([start, goal])
-        end_cost = trav.cost(ends[:, 0], ends[:, 1], ends[:, 2])  # vectorised: no scalar tables
-        for status, pose, c in zip(
-            ("invalid_start", "invalid_goal"), (start, goal), end_cost, strict=True
-        ):
-            if not math.isfinite(c):
-                name, why = status.split("_")[1], trav.why_untraversable(*pose)
-                raise StageFailure(
-                    status,
-                    f"the {name} pose {list(pose)} is untraversable: {why}",
-                    hl_search_s=time.perf_counter() - t0,
-                    hl_expansions=0,
-                )
+        end_cost = trav.check_endpoints(start, goal, t0)
         lat = Lattice.around(start, region, cfg.dx, cfg.dy, cfg.n_yaw)
         if lat.size > cfg.max_lattice_states:
             raise ConfigError(

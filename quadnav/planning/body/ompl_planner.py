@@ -91,15 +91,7 @@ class OmplBodyPlanner(BodyPlanner):
         start = tuple(float(v) for v in start)
         goal = tuple(float(v) for v in goal)
         trav = cfg.traversability(maps, base_state)
-        for status, pose in (("invalid_start", start), ("invalid_goal", goal)):
-            if not math.isfinite(trav.cost_one(*pose)):
-                name, why = status.split("_")[1], trav.why_untraversable(*pose)
-                raise StageFailure(
-                    status,
-                    f"the {name} pose {list(pose)} is untraversable: {why}",
-                    hl_search_s=time.perf_counter() - t0,
-                    hl_expansions=0,
-                )
+        trav.check_endpoints(start, goal, t0)
         _seed(ou, cfg.seed)
         space = ob.SE2StateSpace()
         bounds = ob.RealVectorBounds(2)

@@ -24,11 +24,12 @@ than a numpy call on one state and equal to ``cost`` to rounding.
 from __future__ import annotations
 
 import math
+import time
 from dataclasses import dataclass
 
 import numpy as np
 
-from quadnav.errors import ConfigError, InputError
+from quadnav.errors import ConfigError, InputError, StageFailure
 from quadnav.maps.terrain import TerrainMaps
 
 
@@ -322,6 +323,24 @@ class Traversability:
         if self.clearance is not None:
             return f"the ground under the torso rises more than body_clearance_m={self.clearance}"
         return "traversable"
+
+    def check_endpoints(self, start: tuple, goal: tuple, t0: float) -> np.ndarray:
+        """The foot costs of ``start`` and ``goal``; raises ``StageFailure`` (``invalid_start``
+        / ``invalid_goal``) naming why a pose's feet are untraversable. ``t0`` is the plan's
+        start time, for ``hl_search_s``."""
+        ends = np.array([start, goal], dtype=np.float64)
+        end_cost = self.cost(ends[:, 0], ends[:, 1], ends[:, 2])
+        names = ("invalid_start", "invalid_goal")
+        for status, pose, c in zip(names, (start, goal), end_cost, strict=True):
+            if not math.isfinite(c):
+                raise StageFailure(
+                    status,
+                    f"the {status.split('_')[1]} pose {list(pose)} is untraversable: "
+                    f"{self.why_untraversable(*pose)}",
+                    hl_search_s=time.perf_counter() - t0,
+                    hl_expansions=0,
+                )
+        return end_cost
 
 
 def path_cost(
