@@ -26,10 +26,8 @@ from omegaconf import OmegaConf
 from quadnav.config import build
 from quadnav.errors import StageFailure
 from quadnav.maps.cost import CostModel
-from quadnav.maps.gradient import gradient_map
 from quadnav.maps.height import HeightMapper
-from quadnav.maps.scatter import build_scatter
-from quadnav.maps.terrain import TerrainMaps
+from quadnav.maps.terrain import terrain_maps
 from quadnav.paths import CONF_DIR, ROBOTS_DIR
 from quadnav.planning.body.astar import AStarBodyPlanner
 from quadnav.planning.body.ompl_planner import OmplBodyPlanner
@@ -49,9 +47,7 @@ def world_maps(name: str):
     height = build(option("heightmap", "trimesh"), HeightMapper, "heightmap").build(
         world, np.random.default_rng(0)
     )
-    gradient = gradient_map(height)
-    cost = build(option("costmap", "report"), CostModel, "costmap").build(height, gradient)
-    return world, TerrainMaps(height, gradient, cost, build_scatter(height, cost))
+    return world, terrain_maps(height, build(option("costmap", "report"), CostModel, "costmap"))
 
 
 PLANNERS = {

@@ -22,10 +22,8 @@ import numpy as np
 from quadnav.config import build, compose
 from quadnav.errors import StageFailure
 from quadnav.maps.cost import CostModel
-from quadnav.maps.gradient import gradient_map
 from quadnav.maps.height import HeightMapper
-from quadnav.maps.scatter import build_scatter
-from quadnav.maps.terrain import TerrainMaps
+from quadnav.maps.terrain import terrain_maps
 from quadnav.planning.body.base import BodyPlanner
 from quadnav.planning.steps.base import StepPlanner
 from quadnav.robot.model import RobotModel
@@ -41,9 +39,7 @@ def inputs(world: str, overrides: list[str]):
     height = build(cfg.heightmap, HeightMapper, "heightmap").build(
         w, np.random.default_rng(int(cfg.seed))
     )
-    gradient = gradient_map(height)
-    cost = build(cfg.costmap, CostModel, "costmap").build(height, gradient)
-    maps = TerrainMaps(height, gradient, cost, build_scatter(height, cost, **cfg.scatter))
+    maps = terrain_maps(height, build(cfg.costmap, CostModel, "costmap"), **cfg.scatter)
     path = build(cfg.planner.body, BodyPlanner, "planner/body").plan(
         maps, w.region, robot.spec.base_state, w.start, w.goal
     )

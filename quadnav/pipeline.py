@@ -31,10 +31,8 @@ from quadnav.io import pickles
 from quadnav.io.provenance import provenance
 from quadnav.io.results import empty_row, is_complete, read_result, write_result
 from quadnav.maps.cost import CostModel
-from quadnav.maps.gradient import gradient_map
 from quadnav.maps.height import HeightMapper
-from quadnav.maps.scatter import build_scatter
-from quadnav.maps.terrain import TerrainMaps
+from quadnav.maps.terrain import TerrainMaps, terrain_maps
 from quadnav.planning.body.base import BodyPath, BodyPlanner
 from quadnav.planning.steps.base import FootstepPlan, StepPlanner
 from quadnav.robot.model import RobotModel
@@ -212,12 +210,9 @@ def _run_stage(
     elif stage == "maps":
         t0 = time.perf_counter()
         height = parts.heightmap.build(state.world, rng)
-        gradient = gradient_map(height)
-        cost = parts.costmap.build(height, gradient)
-        scatter = build_scatter(height, cost, **cfg.scatter)
+        state.maps = terrain_maps(height, parts.costmap, **cfg.scatter)
         row["map_build_s"] = time.perf_counter() - t0
         row.update(parts.heightmap.metrics())
-        state.maps = TerrainMaps(height, gradient, cost, scatter)
         for name in ("height", "gradient", "cost", "scatter"):
             pickles.dump(getattr(state.maps, name), out_dir / "maps" / f"{name}.pkl", kind=name)
     elif stage == "body":

@@ -83,7 +83,7 @@ def test_an_interrupted_run_keeps_a_readable_trace_and_reruns(tmp_path, monkeypa
     def interrupted(*args, **kwargs):
         raise KeyboardInterrupt
 
-    monkeypatch.setattr(pipeline, "build_scatter", interrupted)
+    monkeypatch.setattr(pipeline, "terrain_maps", interrupted)
     out = tmp_path / "run"
     with pytest.raises(KeyboardInterrupt):
         pipeline.run(cfg_factory("world=step", "heightmap.resolution=0.1"), out)

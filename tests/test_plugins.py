@@ -35,8 +35,7 @@ from quadnav.maps.cost import CostModel
 from quadnav.maps.gradient import gradient_map
 from quadnav.maps.grid_map import GridMap
 from quadnav.maps.report_cost import ReportCostModel
-from quadnav.maps.scatter import build_scatter
-from quadnav.maps.terrain import TerrainMaps
+from quadnav.maps.terrain import TerrainMaps, terrain_maps
 from quadnav.paths import REPO_ROOT
 from quadnav.planning.body.astar import AStarBodyPlanner
 from quadnav.planning.body.base import BodyPlanner
@@ -105,9 +104,7 @@ def test_obstacle_penalty_rejects_bad_parameters(key):
 def wall_maps() -> tuple[TerrainMaps, tuple, tuple, tuple]:
     """A 10 x 6 m floor with a 0.8 m wall across the straight line from start to goal."""
     height = with_box(flat((10.0, 6.0), 0.05), 4.5, 1.0, 5.0, 5.0, 0.8)
-    gradient = gradient_map(height)
-    cost = ReportCostModel().build(height, gradient)
-    maps = TerrainMaps(height, gradient, cost, build_scatter(height, cost))
+    maps = terrain_maps(height, ReportCostModel())
     return maps, (0.0, 0.0, 10.0, 6.0), (1.5, 3.0, 0.0), (8.5, 3.0, 0.0)
 
 

@@ -8,10 +8,8 @@ from omegaconf import DictConfig, OmegaConf
 
 from quadnav.config import build
 from quadnav.maps.cost import CostModel
-from quadnav.maps.gradient import gradient_map
 from quadnav.maps.height import HeightMapper
-from quadnav.maps.scatter import build_scatter
-from quadnav.maps.terrain import TerrainMaps
+from quadnav.maps.terrain import terrain_maps
 from quadnav.paths import CONF_DIR
 from quadnav.world.world import WorldGenerator
 
@@ -31,10 +29,8 @@ def world_and_maps(world: str, resolution: float = 0.05, **changes):
     built = build(option("world", world, **changes), WorldGenerator, "world").build()
     mapper = build(option("heightmap", "trimesh", resolution=resolution), HeightMapper, "heightmap")
     height = mapper.build(built, np.random.default_rng(0))
-    gradient = gradient_map(height)
-    cost = build(option("costmap", "report"), CostModel, "costmap").build(height, gradient)
-    scatter = build_scatter(height, cost, granularity=0.1, max_cost=0.9)
-    return built, TerrainMaps(height, gradient, cost, scatter)
+    cost_model = build(option("costmap", "report"), CostModel, "costmap")
+    return built, terrain_maps(height, cost_model, granularity=0.1, max_cost=0.9)
 
 
 @pytest.fixture(scope="session")

@@ -8,7 +8,7 @@ from omegaconf import OmegaConf
 
 from quadnav.maps.grid_map import GridMap
 from quadnav.maps.scatter import build_scatter
-from quadnav.maps.terrain import TerrainMaps
+from quadnav.maps.terrain import TerrainMaps, terrain_maps
 
 # robosimian's base state (robots/robosimian/robot.yaml), limb order FL, FR, BR, BL
 BASE = np.array([[0.67, 0.61], [0.67, -0.61], [-0.67, -0.61], [-0.67, 0.61]])
@@ -66,7 +66,6 @@ def real_world_maps(name: str):
     """(World, TerrainMaps) of a built-in world with the default height mapper and cost model."""
     from quadnav.config import build
     from quadnav.maps.cost import CostModel
-    from quadnav.maps.gradient import gradient_map
     from quadnav.maps.height import HeightMapper
     from quadnav.paths import CONF_DIR
     from quadnav.world.world import WorldGenerator
@@ -81,9 +80,7 @@ def real_world_maps(name: str):
     height = build(option("heightmap", "trimesh"), HeightMapper, "heightmap").build(
         world, np.random.default_rng(0)
     )
-    gradient = gradient_map(height)
-    cost = build(option("costmap", "report"), CostModel, "costmap").build(height, gradient)
-    return world, TerrainMaps(height, gradient, cost, build_scatter(height, cost))
+    return world, terrain_maps(height, build(option("costmap", "report"), CostModel, "costmap"))
 
 
 def feet_heights(maps: TerrainMaps, poses: np.ndarray) -> np.ndarray:

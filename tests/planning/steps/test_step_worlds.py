@@ -9,10 +9,8 @@ from hydra.core.global_hydra import GlobalHydra
 from quadnav.config import build, compose
 from quadnav.errors import StageFailure
 from quadnav.maps.cost import CostModel
-from quadnav.maps.gradient import gradient_map
 from quadnav.maps.height import HeightMapper
-from quadnav.maps.scatter import build_scatter
-from quadnav.maps.terrain import TerrainMaps
+from quadnav.maps.terrain import terrain_maps
 from quadnav.planning.body.base import BodyPlanner
 from quadnav.planning.steps.base import StepPlanner
 from quadnav.planning.steps.torso_estimate import estimate_torso
@@ -39,9 +37,7 @@ class Inputs:
         height = build(cfg.heightmap, HeightMapper, "heightmap").build(
             self.world, np.random.default_rng(0)
         )
-        gradient = gradient_map(height)
-        cost = build(cfg.costmap, CostModel, "costmap").build(height, gradient)
-        self.maps = TerrainMaps(height, gradient, cost, build_scatter(height, cost, **cfg.scatter))
+        self.maps = terrain_maps(height, build(cfg.costmap, CostModel, "costmap"), **cfg.scatter)
         body = build(cfg.planner.body, BodyPlanner, "planner/body")
         self.path = body.plan(
             self.maps,
