@@ -17,10 +17,9 @@ reads them itself (no call, no lists built per expansion; the tables are read th
 memoryviews, so nothing of size ``n_states`` is converted to Python objects).
 
 The open list is a binary heap (``heapq``) with lazy deletion: a state whose cost improves
-is pushed again and the stale entry is skipped when popped. With ``n_states`` given, the
-g-values, parents and closed set are numpy arrays indexed by id (fast, for a lattice that
-fits in memory); without it they are dicts (for a state space only known as it is found,
-such as footstep sequences).
+is pushed again and the stale entry is skipped when popped. For a callable ``successors``
+the g-values, parents and closed set are dicts (any ids, including a state space only known
+as it is found); the lattice path keeps them in arrays indexed by id.
 
 The search ends, never hangs: at the goal, when the open list is empty, after
 ``max_expansions`` expansions, or after ``time_budget_s`` seconds of wall clock.
@@ -93,11 +92,11 @@ def astar(
     """A* from ``start`` until ``is_goal`` holds for a popped state (see the module docstring).
 
     Ties in f are broken towards the smaller heuristic (deeper states), which keeps the
-    search near the straight line on cost-free ground. With ``lists=True`` (and
-    ``n_states``) ``successors`` returns Python lists and the bookkeeping stays in Python
-    lists: for a few dozen neighbours per expansion that beats numpy's per-call overhead
-    by about 3x. ``successors`` as a ``LatticeMoves`` needs ``n_states`` and a heuristic
-    table. Returns a SearchResult; never raises for an unreachable goal.
+    search near the straight line on cost-free ground. A callable ``successors`` may return
+    lists or arrays; its states live in dicts, so ids need not be dense (``lists`` is
+    accepted for older callers and changes nothing). ``successors`` as a ``LatticeMoves``
+    (the fast path) needs ``n_states`` and a heuristic table. Returns a SearchResult; never
+    raises for an unreachable goal.
     """
     t0 = time.perf_counter()
     h_of = heuristic.__getitem__ if isinstance(heuristic, np.ndarray) else heuristic
@@ -116,123 +115,9 @@ def astar(
             time_budget_s,
             t0,
         )
-    if n_states is not None and lists:
-        h_list = heuristic.tolist() if isinstance(heuristic, np.ndarray) else None
-        return _astar_lists(
-            start,
-            h_start,
-            successors,
-            h_list or h_of,
-            is_goal,
-            n_states,
-            max_expansions,
-            time_budget_s,
-            t0,
-        )
-    if n_states is not None:
-        return _astar_arrays(
-            start, h_start, successors, h_of, is_goal, n_states, max_expansions, time_budget_s, t0
-        )
     return _astar_dicts(
         start, h_start, successors, h_of, is_goal, max_expansions, time_budget_s, t0
     )
-
-
-def _astar_arrays(start, h_start, successors, h_of, is_goal, n, max_expansions, budget_s, t0):
-    g = np.full(n, np.inf)
-    parent = np.full(n, -1, dtype=np.int64)
-    closed = np.zeros(n, dtype=bool)
-    g[start] = 0.0
-    heap: list[tuple[float, float, int]] = [(h_start, h_start, start)]
-    expansions = 0
-    status = EXHAUSTED
-    goal = -1
-    inf = float("inf")
-    while heap:
-        _, _, s = heapq.heappop(heap)
-        if closed[s]:
-            continue  # a stale entry: s was pushed again with a lower cost and already expanded
-        if is_goal(s):
-            status, goal = FOUND, s
-            break
-        if expansions >= max_expansions:
-            status = EXPANSION_BUDGET
-            break
-        if expansions % _CLOCK_EVERY == 0 and time.perf_counter() - t0 > budget_s:
-            status = TIME_BUDGET
-            break
-        closed[s] = True
-        expansions += 1
-        ids, costs = successors(s)
-        if len(ids) == 0:
-            continue
-        g_new = g[s] + costs
-        better = np.flatnonzero((g_new < g[ids]) & ~closed[ids])
-        if len(better) == 0:
-            continue
-        ids, g_new = ids[better], g_new[better]
-        g[ids] = g_new
-        parent[ids] = s
-        h = np.asarray(h_of(ids), dtype=np.float64)
-        f = g_new + h  # an infinite heuristic marks a state that cannot reach the goal
-        for f_i, h_i, s_i in zip(f.tolist(), h.tolist(), ids.tolist(), strict=True):
-            if f_i < inf:
-                heapq.heappush(heap, (f_i, h_i, s_i))
-    elapsed = time.perf_counter() - t0
-    if status != FOUND:
-        return SearchResult(status, [], float("inf"), expansions, elapsed)
-    path = [goal]
-    while path[-1] != start:
-        path.append(int(parent[path[-1]]))
-    return SearchResult(FOUND, path[::-1], float(g[goal]), expansions, elapsed)
-
-
-def _astar_lists(start, h_start, successors, h_of, is_goal, n, max_expansions, budget_s, t0):
-    inf = float("inf")
-    g = [inf] * n
-    parent = [-1] * n
-    closed = bytearray(n)
-    g[start] = 0.0
-    h_list = h_of if isinstance(h_of, list) else None
-    heap: list[tuple[float, float, int]] = [(h_start, h_start, start)]
-    push, pop = heapq.heappush, heapq.heappop
-    expansions = 0
-    status = EXHAUSTED
-    goal = -1
-    while heap:
-        _, _, s = pop(heap)
-        if closed[s]:
-            continue
-        if is_goal(s):
-            status, goal = FOUND, s
-            break
-        if expansions >= max_expansions:
-            status = EXPANSION_BUDGET
-            break
-        if expansions % _CLOCK_EVERY == 0 and time.perf_counter() - t0 > budget_s:
-            status = TIME_BUDGET
-            break
-        closed[s] = 1
-        expansions += 1
-        ids, costs = successors(s)
-        gs = g[s]
-        if h_list is None:
-            hs = np.asarray(h_of(np.asarray(ids, dtype=np.int64)), dtype=np.float64).tolist()
-        for n_i, (s_i, c_i) in enumerate(zip(ids, costs, strict=True)):
-            g_i = gs + c_i
-            if g_i < g[s_i] and not closed[s_i]:
-                h_i = h_list[s_i] if h_list is not None else hs[n_i]
-                if g_i + h_i < inf:
-                    g[s_i] = g_i
-                    parent[s_i] = s
-                    push(heap, (g_i + h_i, h_i, s_i))
-    elapsed = time.perf_counter() - t0
-    if status != FOUND:
-        return SearchResult(status, [], inf, expansions, elapsed)
-    path = [goal]
-    while path[-1] != start:
-        path.append(parent[path[-1]])
-    return SearchResult(FOUND, path[::-1], g[goal], expansions, elapsed)
 
 
 def _astar_dicts(start, h_start, successors, h_of, is_goal, max_expansions, budget_s, t0):
@@ -276,13 +161,7 @@ def _astar_dicts(start, h_start, successors, h_of, is_goal, max_expansions, budg
             for s_i, g_i, h_i in zip(new_ids, new_g, h, strict=True):
                 if g_i + h_i < inf:
                     heapq.heappush(heap, (g_i + h_i, h_i, s_i))
-    elapsed = time.perf_counter() - t0
-    if status != FOUND:
-        return SearchResult(status, [], inf, expansions, elapsed)
-    path = [goal]
-    while path[-1] != start:
-        path.append(parent[path[-1]])
-    return SearchResult(FOUND, path[::-1], g[goal], expansions, elapsed)
+    return _result(status, start, goal, parent, g, expansions, t0)
 
 
 def _astar_lattice(start, h_start, moves, heuristic, is_goal, n, max_expansions, budget_s, t0):
@@ -327,10 +206,15 @@ def _astar_lattice(start, h_start, moves, heuristic, is_goal, n, max_expansions,
                     g[t] = g_t
                     parent[t] = s
                     push(heap, (g_t + h_t, h_t, t))
+    return _result(status, start, goal, parent, g, expansions, t0)
+
+
+def _result(status: str, start: int, goal: int, parent, g, expansions: int, t0: float):
+    """The SearchResult of a finished loop: the path back from ``goal`` through ``parent``."""
     elapsed = time.perf_counter() - t0
     if status != FOUND:
-        return SearchResult(status, [], inf, expansions, elapsed)
+        return SearchResult(status, [], math.inf, expansions, elapsed)
     path = [goal]
     while path[-1] != start:
-        path.append(parent[path[-1]])
-    return SearchResult(FOUND, path[::-1], g[goal], expansions, elapsed)
+        path.append(int(parent[path[-1]]))
+    return SearchResult(FOUND, path[::-1], float(g[goal]), expansions, elapsed)
