@@ -39,8 +39,18 @@ all return the same optimal cost; they differ in expansions and in set-up time):
   (one Dijkstra over the whole 3-D lattice graph, in C), so A* expands little more than the
   path itself; that Dijkstra costs about as much as the rest of the plan together.
 - ``auto`` (default): ``terrain`` for up to ``auto_expansions`` expansions, enough on open
-  ground; a search not done by then restarts with ``lattice``. The reported expansions are
-  the two searches' sum. (On a lattice above ``lattice_bound_max_states`` it is ``terrain``.)
+  ground; a search not done by then restarts with ``lattice``, folded when the footprint
+  is symmetric (robosimian's and a1's are under a half turn: yaw ``k`` and ``k + 8`` put
+  the feet on the same four points, so one Dijkstra over half the lattice serves both; see
+  ``_folded_bound``). The reported expansions are the two searches' sum. (On a lattice
+  above ``lattice_bound_max_states`` it is ``terrain``.)
+
+Where the time goes (``benchmarks/bench_body.py``; obstacle world, 33 ms on this 2-core
+machine): the foot cost of every state ~5 ms (strided map views, half the yaws), the 2-D
+bound ~3 ms, the folded exact bound ~15 ms (12 of them scipy's Dijkstra over ~0.5M edges),
+the two searches ~6 ms. The lattice stops where no yaw can put all four feet on the map
+(``Traversability.footprint_region``): those states are untraversable anyway, and leaving
+them out saves a quarter of the lattice.
 """
 
 from __future__ import annotations
@@ -200,6 +210,10 @@ class AStarBodyPlanner(BodyPlanner):
         goal = tuple(float(v) for v in goal)
         trav = cfg.traversability(maps, base_state)
         end_cost = trav.check_endpoints(start, goal, t0)
+        # no lattice state beyond where the feet can all be on the map (they would all be
+        # untraversable): the same plan on ~1/3 fewer states
+        yaws = start[2] + math.radians(cfg.dyaw_deg) * np.arange(cfg.n_yaw)
+        region = trav.footprint_region(region, yaws)
         lat = Lattice.around(start, region, cfg.dx, cfg.dy, cfg.n_yaw)
         if lat.size > cfg.max_lattice_states:
             raise ConfigError(
@@ -235,14 +249,18 @@ class AStarBodyPlanner(BodyPlanner):
         elif bounded and cfg.heuristic == "lattice":
             h = np.maximum(h, cfg.w_h * self._lattice_bound(lat, entry, err))
         s0 = lat.index_of(start)
-        if not math.isfinite(h[s0]):
-            raise StageFailure(
-                "no_body_path",
-                f"the goal is cut off: no chain of traversable states joins start and goal "
-                f"(bound of heuristic={cfg.heuristic})",
-                hl_search_s=time.perf_counter() - t0,
-                hl_expansions=0,
-            )
+
+        def check_reachable(h: np.ndarray, expansions: int) -> None:
+            if not math.isfinite(h[s0]):  # the bounds see walls: fail before searching
+                raise StageFailure(
+                    "no_body_path",
+                    f"the goal is cut off: no chain of traversable states joins start and goal "
+                    f"(bound of heuristic={cfg.heuristic})",
+                    hl_search_s=time.perf_counter() - t0,
+                    hl_expansions=expansions,
+                )
+
+        check_reachable(h, 0)
         is_goal = memoryview((err < cfg.goal_threshold).view(np.uint8)).__getitem__
         moves = self._successors(lat, entry)
 
@@ -258,7 +276,9 @@ class AStarBodyPlanner(BodyPlanner):
             result = search(h, cfg.auto_expansions)
             if result.status == EXPANSION_BUDGET:
                 spent = result.expansions
-                h = np.maximum(h, cfg.w_h * self._lattice_bound(lat, entry, err))
+                fold = trav.yaw_symmetry(cfg.n_yaw)
+                h = np.maximum(h, cfg.w_h * self._folded_bound(lat, entry, err, fold))
+                check_reachable(h, spent)
                 result = search(h, cfg.max_expansions - spent)
                 result = replace(result, expansions=result.expansions + spent)
         else:
@@ -346,6 +366,24 @@ class AStarBodyPlanner(BodyPlanner):
         slack = 1e-12 * ny * nx  # undo the floors' largest possible sum
         return np.where(np.isfinite(dist), np.maximum(dist - slack, 0.0), np.inf).reshape(ny, nx)
 
+    def _folded_bound(
+        self, lat: Lattice, entry: np.ndarray, err: np.ndarray, fold: int
+    ) -> np.ndarray:
+        """``_lattice_bound`` on the lattice with the yaw bins ``k`` and ``k + n_yaw / fold``
+        made one state (a ``fold``-fold symmetric footprint: ``Traversability.yaw_symmetry``):
+        ``1 / fold`` of the work, and still a consistent lower bound, since every lattice
+        path maps onto the folded one at the same cost (its states take the cheaper entry of
+        the states they stand for). It is exact except that it counts the goal reached in any
+        of the symmetric headings, which the goal error tells apart."""
+        if fold == 1:
+            return self._lattice_bound(lat, entry, err)
+        n_yaw = lat.shape[0]
+        q = n_yaw // fold
+        folded = Lattice(lat.xs, lat.ys, lat.yaws[:q])
+        cheapest = entry.reshape(fold, q, -1).min(axis=0).ravel()
+        nearest = err.reshape(fold, q, -1).min(axis=0).ravel()
+        return np.tile(self._lattice_bound(folded, cheapest, nearest), fold)
+
     def _lattice_bound(self, lat: Lattice, entry: np.ndarray, err: np.ndarray) -> np.ndarray:
         """The exact cost-to-go of every lattice state (flat by id), as A* counts it: the
         cheapest path to a goal state ``q`` plus ``err[q]`` (the heuristic A* ends on, when
@@ -380,9 +418,11 @@ class AStarBodyPlanner(BodyPlanner):
             np.add(entry[vk], move_cost, out=w[a:b].reshape(-1, n_moves))
         cols[m * n_moves :] = goals
         w[m * n_moves :] = err[goals]
-        # a tiny floor keeps zero-cost edges (scipy drops explicit zeros); undone below
+        # a tiny floor keeps zero-cost edges (scipy drops explicit zeros); undone below.
+        # Moves all cost > 0 unless step_weight or w_g is 0: then only the goal edges need it
         floor = 1e-12
-        np.maximum(w, floor, out=w)
+        tail = w[m * n_moves if move_cost.min() > floor else 0 :]
+        np.maximum(tail, floor, out=tail)
         counts = np.zeros(n + 1, dtype=index)
         counts[v] = n_moves
         counts[n] = len(goals)  # the source, node n

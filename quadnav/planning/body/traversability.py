@@ -30,6 +30,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from quadnav.errors import ConfigError, InputError, StageFailure
+from quadnav.maps.lattice_sampler import LatticeSampler, nan_outside
 from quadnav.maps.terrain import TerrainMaps
 
 
@@ -82,6 +83,14 @@ class StateCostConfig:
         return Traversability(
             maps, base_state, self.cost_threshold, self.max_height_spread_m, self.body_clearance_m
         )
+
+
+def _fold(op, arrays: list[np.ndarray]) -> np.ndarray:
+    """``op`` (a binary ufunc) folded over the arrays into a new array."""
+    out = op(arrays[0], arrays[1])
+    for a in arrays[2:]:
+        op(out, a, out=out)
+    return out
 
 
 class Traversability:
@@ -150,21 +159,129 @@ class Traversability:
                 bad |= ~(rise <= self.clearance)
         return np.where(bad, np.inf, foot_cost.sum(axis=-1))
 
+    def yaw_symmetry(self, n_yaw: int) -> int:
+        """The largest ``s`` of 4 and 2 that divides ``n_yaw`` such that turning the four
+        feet by ``360 / s`` degrees lands each on a foot: every rule here then gives the
+        state ``(x, y, yaw)`` and ``(x, y, yaw + 360 / s)`` the same cost (the feet are the
+        same points, and the torso points are the centre and halfway to the feet). 1 when
+        the footprint has no such symmetry."""
+        for s in (4, 2):
+            if n_yaw % s:
+                continue
+            a = 2 * math.pi / s
+            turned = self.base @ np.array([[math.cos(a), math.sin(a)], [-math.sin(a), math.cos(a)]])
+            gap = np.linalg.norm(turned[:, None, :] - self.base[None, :, :], axis=-1).min(axis=1)
+            if gap.max() < 1e-9:
+                return s
+        return 1
+
+    def _yaw_fold(self, yaws: np.ndarray) -> int:
+        """``yaw_symmetry`` when ``yaws`` are a full turn in even steps (so yaw ``k`` and
+        ``k + n / s`` are a symmetry apart), else 1."""
+        n = len(yaws)
+        if n < 2:
+            return 1
+        step = 2 * np.pi / n
+        if np.abs(wrap_angle(np.diff(yaws) - step)).max() > 1e-9:
+            return 1
+        return self.yaw_symmetry(n)
+
+    def footprint_region(
+        self, region: tuple, yaws: np.ndarray
+    ) -> tuple[float, float, float, float]:
+        """``region`` (xmin, ymin, xmax, ymax) shrunk to where a state at one of ``yaws`` can
+        have all four feet on the cost map: outside it, every such state is untraversable
+        (rule 1), so a planner's lattice need not reach there."""
+        yaws = np.asarray(yaws, np.float64).reshape(-1, 1)
+        c, s = np.cos(yaws), np.sin(yaws)
+        ox = c * self.base[:, 0] - s * self.base[:, 1]  # (K, 4) foot offsets
+        oy = s * self.base[:, 0] + c * self.base[:, 1]
+        xmin, ymin, xmax, ymax = self.cost_map.bounds
+        h = 0.5 * self.cost_map.resolution
+        tol = 1e-9  # keep states exactly on the edge
+        return (
+            max(region[0], xmin - h + float((-ox.min(axis=1)).min()) - tol),
+            max(region[1], ymin - h + float((-oy.min(axis=1)).min()) - tol),
+            min(region[2], xmax + h - float(ox.max(axis=1).min()) + tol),
+            min(region[3], ymax + h - float(oy.max(axis=1).min()) + tol),
+        )
+
     def cost_grid(self, xs: np.ndarray, ys: np.ndarray, yaws: np.ndarray) -> np.ndarray:
         """``cost`` of every state of the lattice ``xs`` x ``ys`` x ``yaws``: ``(n_yaw, ny, nx)``.
 
-        Equal to ``cost`` on the meshgrid, but much faster: for one yaw and one foot the
-        feet sit on a shifted copy of the x-y lattice, so the cell indices and bilinear
-        weights are 1-D outer sums (one numpy call for all feet and a chunk of yaws).
+        Equal to ``cost`` on the meshgrid (to rounding), but much faster: for one yaw and
+        one foot the feet sit on a shifted copy of the x-y lattice, so the lookups are
+        strided views of the maps when the lattice steps are whole cells (``LatticeSampler``)
+        and 1-D outer sums of indices otherwise. When ``yaws`` turn full circle in even steps
+        and the footprint is symmetric (``yaw_symmetry``), the yaws a symmetry apart share
+        one computation.
         """
         xs, ys = np.asarray(xs, np.float64), np.asarray(ys, np.float64)
         yaws = np.asarray(yaws, np.float64).reshape(-1)
+        fold = self._yaw_fold(yaws)
+        if fold > 1:
+            q = len(yaws) // fold
+            return np.tile(self.cost_grid(xs, ys, yaws[:q]), (fold, 1, 1))
+        maps = (self.cost_map, self.height_map)
+        if all(LatticeSampler.fits(m, xs, ys) for m in maps):
+            return self._cost_grid_strided(xs, ys, yaws)
         out = np.empty((len(yaws), len(ys), len(xs)))
         # several yaws per numpy call, in chunks of ~2M cells so memory stays small
         per_yaw = len(self.base) * len(ys) * len(xs)
         chunk = max(1, 120_000 // max(per_yaw, 1))
         for k0 in range(0, len(yaws), chunk):
             out[k0 : k0 + chunk] = self._cost_chunk(xs, ys, yaws[k0 : k0 + chunk])
+        return out
+
+    def _cost_grid_strided(self, xs, ys, yaws) -> np.ndarray:
+        """``cost_grid`` when the lattice steps are whole map cells: strided map views.
+
+        Lookups outside a map are not masked one by one: a state with any point outside
+        (a foot off the cost map, a foot or torso point off the height map when the height
+        rules are on) is untraversable, so the runs of states inside are intersected and
+        everything outside them is set to ``inf`` once."""
+        reach = float(np.abs(self.base).max()) * math.sqrt(2.0)
+        cost = LatticeSampler(self.cost_map, xs, ys, reach)
+        need_z = self.max_spread is not None or self.clearance is not None
+        height = LatticeSampler(self.height_map, xs, ys, reach) if need_z else None
+        c, s = np.cos(yaws)[:, None], np.sin(yaws)[:, None]
+        feet_x, feet_y = (
+            c * self.base[:, 0] - s * self.base[:, 1],
+            s * self.base[:, 0] + c * self.base[:, 1],
+        )
+        runs = [cost.inside(feet_x, feet_y)]  # (K, 4 feet, 4)
+        if height is not None:
+            runs.append(height.inside(feet_x, feet_y))
+        if self.clearance is not None:
+            body_x = c * self.body_pts[:, 0] - s * self.body_pts[:, 1]
+            body_y = s * self.body_pts[:, 0] + c * self.body_pts[:, 1]
+            runs.append(height.inside(body_x, body_y))
+        runs = np.concatenate(runs, axis=1)
+        # the states with every lookup inside the maps: one run of rows and columns per yaw
+        j0, i0 = runs[..., 0].max(axis=1), runs[..., 2].max(axis=1)
+        j1, i1 = np.maximum(runs[..., 1].min(axis=1), j0), np.maximum(runs[..., 3].min(axis=1), i0)
+        out = np.empty((len(yaws), len(ys), len(xs)))
+        for k in range(len(yaws)):
+            feet = list(zip(feet_x[k].tolist(), feet_y[k].tolist(), strict=True))
+            v = [cost.bilinear(ox, oy, masked=False) for ox, oy in feet]
+            total, worst = v[0].copy(), v[0].copy()
+            for vf in v[1:]:
+                total += vf
+                np.maximum(worst, vf, out=worst)  # NaN propagates
+            bad = ~(worst <= self.cost_threshold)  # NaN compares False
+            if height is not None:
+                z = [height.nearest(ox, oy, masked=False) for ox, oy in feet]
+                if self.max_spread is not None:
+                    lo, hi = _fold(np.minimum, z), _fold(np.maximum, z)
+                    bad |= ~(hi - lo <= self.max_spread)
+                if self.clearance is not None:
+                    body = zip(body_x[k].tolist(), body_y[k].tolist(), strict=True)
+                    top = _fold(
+                        np.maximum, [height.nearest(ox, oy, masked=False) for ox, oy in body]
+                    )
+                    bad |= ~(top - 0.25 * _fold(np.add, z) <= self.clearance)
+            total[bad] = np.inf
+            out[k] = nan_outside(total, (j0[k], j1[k], i0[k], i1[k]), np.inf)
         return out
 
     def _points(self, pts: np.ndarray, xs, ys, yaws) -> tuple[np.ndarray, np.ndarray]:

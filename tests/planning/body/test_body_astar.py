@@ -14,6 +14,7 @@ from quadnav.errors import ConfigError, StageFailure
 from quadnav.paths import CONF_DIR
 from quadnav.planning.body.astar import AStarBodyPlanner, Lattice
 from quadnav.planning.body.base import BodyPlanner
+from quadnav.planning.body.traversability import Traversability
 
 
 def assert_straight(path, start, goal, step=0.1):
@@ -137,6 +138,48 @@ def test_lattice_bound_is_the_exact_cost_to_go(obstacle_maps):
     foot[:, [0, -1], :] = foot[:, :, [0, -1]] = np.inf
     bound = planner._lattice_bound(lat, foot.ravel(), planner._goal_error(lat, GOAL))
     assert bound[lat.index_of(START)] == pytest.approx(path.cost, abs=1e-6)  # (the floors)
+
+
+def test_folded_bound_is_a_consistent_lower_bound_exact_at_the_start(obstacle_maps):
+    """robosimian's footprint is symmetric under a half turn, so heuristic=auto folds yaw
+    k and k + 8 into one state: never above the exact cost-to-go, finite wherever it is,
+    and equal to it at the start (the goal is not worth reaching turned round)."""
+    planner = AStarBodyPlanner(goal_threshold=1e-6)
+    cfg = planner.cfg
+    trav = cfg.traversability(obstacle_maps, BASE)
+    assert trav.yaw_symmetry(cfg.n_yaw) == 2
+    lat = Lattice.around(START, REGION, cfg.dx, cfg.dy, cfg.n_yaw)
+    foot = trav.cost_grid(lat.xs, lat.ys, lat.yaws)
+    foot[:, [0, -1], :] = foot[:, :, [0, -1]] = np.inf
+    err = planner._goal_error(lat, GOAL)
+    exact = planner._lattice_bound(lat, foot.ravel(), err)
+    folded = planner._folded_bound(lat, foot.ravel(), err, 2)
+    assert np.array_equal(np.isfinite(exact), np.isfinite(folded))
+    ok = np.isfinite(exact)
+    assert np.all(folded[ok] <= exact[ok] + 1e-6)  # (to the zero-cost floors, ~1e-7)
+    s0 = lat.index_of(START)
+    assert folded[s0] == pytest.approx(exact[s0], abs=1e-6)
+    assert (folded[ok] < exact[ok] - 1e-6).any()  # (a relaxation: lower near the goal)
+    # consistency along the lattice moves: h(u) <= cost(u -> v) + h(v) for every move
+    moves = planner._successors(lat, foot.ravel())
+    u = np.flatnonzero(ok)
+    for kk, offs in enumerate(moves.offsets):
+        uk = u[(u >= kk * moves.group) & (u < (kk + 1) * moves.group)]
+        for d, m in zip(offs, moves.move_cost, strict=True):
+            v = uk + d
+            step = moves.entry[v] + m
+            assert np.all(folded[uk] <= step + folded[v] + 1e-6)
+
+
+def test_yaw_symmetry_of_footprints(flat_maps):
+    def sym(base, n_yaw=16):
+        return Traversability(flat_maps, np.asarray(base, float)).yaw_symmetry(n_yaw)
+
+    square = [[0.5, 0.5], [0.5, -0.5], [-0.5, -0.5], [-0.5, 0.5]]
+    assert sym(BASE) == 2 and sym(square) == 4
+    assert sym(square, n_yaw=6) == 2 and sym(square, n_yaw=5) == 1
+    assert sym(BASE + [0.1, 0.0]) == 1  # feet not centred on the torso (laikago)
+    assert sym([[0.67, 0.61], [0.67, -0.61], [-0.6, -0.61], [-0.67, 0.61]]) == 1
 
 
 def test_lattice_bound_memory_limit(obstacle_maps):

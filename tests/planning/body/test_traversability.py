@@ -9,6 +9,7 @@ import pytest
 from body_worlds import BASE, box_world, field, make_maps
 
 from quadnav.errors import ConfigError
+from quadnav.maps.lattice_sampler import LatticeSampler
 from quadnav.planning.body.astar import AStarBodyPlanner
 from quadnav.planning.body.traversability import Traversability, path_cost
 
@@ -64,6 +65,49 @@ def test_three_forms_agree():
     np.testing.assert_allclose(grid, vec)
     np.testing.assert_allclose(one.reshape(vec.shape), vec)
     assert 0 < np.isinf(vec).mean() < 1
+
+
+@pytest.mark.parametrize("offset", [0.0, 0.1])  # symmetric: yaws a half turn apart share
+def test_strided_cost_grid_equals_cost(offset):
+    """A lattice whose steps are whole map cells takes the strided path (LatticeSampler);
+    it must give ``cost`` on the meshgrid, off-map feet, NaN cells and height rules included,
+    whether the footprint is symmetric (half the yaws computed) or not."""
+    rng = np.random.default_rng(2)
+    x, y = field()
+    h = np.where(rng.random(x.shape) < 0.02, 0.8, 0.0)
+    c = rng.random(x.shape)
+    c[rng.random(x.shape) < 0.01] = np.nan
+    maps = make_maps(h, c, (0.0, 0.0, 10.0, 6.0), 0.05)
+    base = BASE + [offset, 0.0]
+    trav = Traversability(
+        maps, base, cost_threshold=0.95, max_height_spread_m=0.3, body_clearance_m=0.3
+    )
+    assert trav.yaw_symmetry(16) == (2 if offset == 0.0 else 1)
+    xs, ys = -0.2 + 0.013 + 0.1 * np.arange(105), -0.2 + 0.031 + 0.1 * np.arange(65)
+    yaws = np.radians(22.5) * np.arange(16) + 0.1
+    assert LatticeSampler.fits(maps.cost, xs, ys)
+    grid = trav.cost_grid(xs, ys, yaws)
+    k, j, i = np.meshgrid(yaws, ys, xs, indexing="ij")
+    vec = trav.cost(i, j, k)
+    np.testing.assert_array_equal(np.isinf(grid), np.isinf(vec))
+    np.testing.assert_allclose(grid[np.isfinite(vec)], vec[np.isfinite(vec)], rtol=1e-12)
+    assert 0.05 < np.isinf(vec).mean() < 0.95
+
+
+def test_footprint_region_is_where_feet_can_all_be_on_the_map():
+    x, _ = field()
+    maps = make_maps(np.zeros_like(x), np.zeros_like(x), (0.0, 0.0, 10.0, 6.0), 0.05)
+    trav = Traversability(maps, BASE)
+    yaws = np.radians(22.5) * np.arange(16)
+    region = trav.footprint_region((0.0, 0.0, 10.0, 6.0), yaws)
+    # the narrowest extent over yaws: 0.61 m (turned 90 degrees), less half a cell of margin
+    np.testing.assert_allclose(region, (0.585, 0.585, 9.415, 5.415), atol=1e-6)
+    xs, ys = np.linspace(-0.5, 10.5, 221), np.linspace(-0.5, 6.5, 141)
+    grid = trav.cost_grid(xs, ys, yaws)
+    k, j, i = np.nonzero(np.isfinite(grid))
+    assert xs[i].min() >= region[0] and xs[i].max() <= region[2]
+    assert ys[j].min() >= region[1] and ys[j].max() <= region[3]
+    assert xs[i].min() < region[0] + 0.06 and ys[j].max() > region[3] - 0.06  # and tight
 
 
 def test_path_cost_counts_entered_states_and_move_lengths():
