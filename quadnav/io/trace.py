@@ -23,8 +23,10 @@ MCAP file, whatever failed while it was written. Topic names and frames are in
 from __future__ import annotations
 
 import base64
+import gc
 import logging
 import os
+from contextlib import contextmanager
 from pathlib import Path
 from typing import Any
 
@@ -194,13 +196,29 @@ def write_trace(path: str | Path, cfg: DictConfig | None, state) -> Path:
     return path
 
 
+@contextmanager
+def _cyclic_gc_paused():
+    """Pause Python's cyclic garbage collector (reference counting goes on). A trace makes
+    ~10^6 short-lived dicts and lists, none in a reference cycle, and their churn alone
+    sets off full collections that walk every object in the process: in a sweep, ~40 of
+    ~90 ms each per run, 5 % of the whole experiment."""
+    enabled = gc.isenabled()
+    gc.disable()
+    try:
+        yield
+    finally:
+        if enabled:
+            gc.enable()
+
+
 def _write_parts(trace: TraceWriter, state, cfg) -> list[str]:
     """Write each part; one that fails is left out (the rest is still worth having) and named."""
     problems = []
     for part in _PARTS:  # defined at the end of the module, once every part exists
         name = part.__name__.removeprefix("_write_")
         try:
-            part(trace, state, cfg)
+            with _cyclic_gc_paused():
+                part(trace, state, cfg)
         except Exception as exc:
             log.warning("trace: %s left out: %s: %s", name, type(exc).__name__, exc)
             problems.append(f"{name}: {type(exc).__name__}: {exc}")

@@ -5,12 +5,14 @@ foot the feet sit on the lattice shifted by a fixed offset; when the lattice's s
 whole numbers of map cells (0.1 m on a 0.02 m map: 5 cells), the shifted lattice has the
 same fractional cell position everywhere, so a bilinear lookup is four strided views of the
 map and two scalar weights, and a nearest-cell lookup is one view. No index arrays, no
-gathers: ~10x faster than indexing each point.
+gathers: the whole foot-cost grid of the body planner's lattice (16 yaws, 4 feet, both maps)
+in half the time of indexing each point.
 
 The values equal ``GridMap.value_at`` (bilinear, clipped at the border, NaN outside the
 half-cell margin) and nearest-cell lookups to rounding: the map is padded with copies of its
 edge cells, which makes the clipped border lookups of ``value_at`` come out of the same
-arithmetic, and points outside the margin are masked per row and column.
+arithmetic (except where the cell next to an edge is NaN: ``_fix_clipped``), and points
+outside the margin are masked per row and column.
 """
 
 from __future__ import annotations
@@ -81,6 +83,7 @@ class LatticeSampler:
             sub = self._phases[key] = np.ascontiguousarray(
                 self.data[key[0] :: self.my, key[1] :: self.mx]
             )
+            sub.flags.writeable = False  # views of it go out to callers
         r, c = iy // self.my, ix // self.mx
         return sub[r : r + len(self.ys), c : c + len(self.xs)]
 

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import base64
+import gc
 import json
 
 import numpy as np
@@ -169,3 +170,14 @@ def test_exception_mid_write_leaves_finished_trace(tmp_path, full_state):
     assert "/map/height" in msgs and "/scene/footsteps" in msgs
     assert "physics client" in metadata["quadnav.errors"]["0"]
     assert not (tmp_path / "trace.mcap.tmp").exists()
+    # the cyclic garbage collector, paused while a part is written, is back on
+    assert gc.isenabled()
+
+
+def test_trace_leaves_a_disabled_collector_disabled(tmp_path, full_state):
+    gc.disable()
+    try:
+        write_trace(tmp_path / "trace.mcap", CFG, full_state)
+        assert not gc.isenabled()
+    finally:
+        gc.enable()

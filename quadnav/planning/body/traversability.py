@@ -85,7 +85,7 @@ class StateCostConfig:
         )
 
 
-def _fold(op, arrays: list[np.ndarray]) -> np.ndarray:
+def _combine(op, arrays: list[np.ndarray]) -> np.ndarray:
     """``op`` (a binary ufunc) folded over the arrays into a new array."""
     out = op(arrays[0], arrays[1])
     for a in arrays[2:]:
@@ -272,14 +272,14 @@ class Traversability:
             if height is not None:
                 z = [height.nearest(ox, oy, masked=False) for ox, oy in feet]
                 if self.max_spread is not None:
-                    lo, hi = _fold(np.minimum, z), _fold(np.maximum, z)
+                    lo, hi = _combine(np.minimum, z), _combine(np.maximum, z)
                     bad |= ~(hi - lo <= self.max_spread)
                 if self.clearance is not None:
                     body = zip(body_x[k].tolist(), body_y[k].tolist(), strict=True)
-                    top = _fold(
+                    top = _combine(
                         np.maximum, [height.nearest(ox, oy, masked=False) for ox, oy in body]
                     )
-                    bad |= ~(top - 0.25 * _fold(np.add, z) <= self.clearance)
+                    bad |= ~(top - 0.25 * _combine(np.add, z) <= self.clearance)
             total[bad] = np.inf
             out[k] = nan_outside(total, (j0[k], j1[k], i0[k], i1[k]), np.inf)
         return out
