@@ -25,6 +25,10 @@ h_wyaw: 1.0              # heuristic / goal metric weight of yaw (per rad^2), wr
 goal_threshold: 0.1      # goal when the metric error of the estimated torso is below this
 full_cycle_goal: true    # ... and only after whole cycles, so the robot ends standing square
 max_height_diff_m: 0.3   # a foothold may differ from the terrain under the desired foothold by at most this (metres)
+w_shift: .inf            # a move the crawl cannot shift the torso for (no point of the staying feet's triangle,
+                         # shrunk by the robot's support_margin, in all five range circles) costs this; .inf
+                         # forbids it, 0 turns the check off (the report)
+shift_reach_margin_m: 0.03 # that point must lie this far inside every range circle (metres): slack for the IK
 max_start_snap_m: 0.2    # the start's base-state feet must have a foothold this close (metres)
 max_expansions: 20000    # expansion budget; then status no_step_plan
 max_time_s: 5.0          # wall-clock budget of one plan (seconds); then status no_step_plan

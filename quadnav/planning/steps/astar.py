@@ -12,6 +12,15 @@ What the search does, and where it departs from the report (each departure has a
   (``validity.py``) and its height must be within ``max_height_diff_m`` of the terrain
   height under the desired foothold (a leg cannot reach further up or down; the cost map
   alone does not see a foothold on top of a wall next to the desired one).
+- **Torso shift** (new; ``w_shift: 0`` reproduces the report): a move is kept only when
+  the crawl gait can shift the torso for it, i.e. some point of the staying feet's
+  triangle, shrunk by the robot's ``support_margin``, lies in all five range circles at
+  the heading the gait will take (``validity.torso_can_shift``; the region
+  ``gait.support_region.torso_target`` takes the centroid of). Without it the search can
+  pick a landing no torso position serves, the gait falls back to a target out of some
+  limb's range, and the IK fails for a step or two (373 IK failures on
+  ``world=fractal seed=1``, 0 with it). A finite ``w_shift`` makes such a move cost that
+  much instead of forbidding it.
 - **Cost** (Algorithm 6): the hybrid cost parabola
   ``w_x (X_d - X)^2 + w_y (Y_d - Y)^2 + w_c C(X, Y)`` around the desired foothold
   ``(X_d, Y_d)``: the base-state foot when the torso is shifted along the body path from
@@ -65,7 +74,7 @@ from quadnav.planning.steps.torso_estimate import (
     estimate_torso,
     wrap_angle,
 )
-from quadnav.planning.steps.validity import move_is_valid
+from quadnav.planning.steps.validity import move_is_valid, torso_can_shift
 from quadnav.robot.spec import Reach, RobotSpec
 from quadnav.world.world import Pose2
 
@@ -92,6 +101,8 @@ class AStarStepPlannerConfig:
     goal_threshold: float = 0.1
     full_cycle_goal: bool = True
     max_height_diff_m: float = 0.3
+    w_shift: float = math.inf
+    shift_reach_margin_m: float = 0.03
     max_start_snap_m: float = 0.2
     max_expansions: int = 20000
     max_time_s: float = 5.0
@@ -165,6 +176,12 @@ class AStarStepPlanner(StepPlanner):
         ):
             v = getattr(c, key)
             need(key, isinstance(v, int | float) and math.isfinite(v) and v >= 0, "must be >= 0")
+        w = c.w_shift
+        need(
+            "w_shift",
+            isinstance(w, int | float) and not math.isnan(w) and w >= 0,
+            "must be >= 0 (.inf forbids a move the crawl cannot shift the torso for, 0 allows it)",
+        )
         need(
             "max_expansions",
             isinstance(c.max_expansions, int) and c.max_expansions > 0,
@@ -241,6 +258,9 @@ class AStarStepPlanner(StepPlanner):
             else float(robot.stability_target)
         )
         pair = np.asarray(reach.pair_distance, dtype=np.float64)
+        range_r = np.asarray(reach.range_radius, dtype=np.float64)
+        base_c = (base - base.mean(axis=0)).tolist()  # the base state about its centre
+        shift_margin = float(robot.support_margin)
         radius = (
             [float(c.successor_radius)] * 4
             if c.successor_radius is not None
@@ -313,10 +333,18 @@ class AStarStepPlanner(StepPlanner):
             m = pos_of[leg]
             feet_idx = list(key[:4])
             feet = xy[feet_idx]
-            (x0, y0), (x1, y1), (x2, y2), (x3, y3) = feet.tolist()
+            feet_l = feet.tolist()
+            (x0, y0), (x1, y1), (x2, y2), (x3, y3) = feet_l
             sx, sy = x0 + x1 + x2 + x3, y0 + y1 + y2 + y3
             vx, vy = x0 - x3 + x1 - x2, y0 - y3 + y1 - y2
             tyaw = math.atan2(vy, vx)
+            if c.w_shift > 0:  # the Kabsch sums of this stance (see the shift check below)
+                k_sin = sum(
+                    a * fy_ - b * fx_ for (a, b), (fx_, fy_) in zip(base_c, feet_l, strict=True)
+                )
+                k_cos = sum(
+                    a * fx_ + b * fy_ for (a, b), (fx_, fy_) in zip(base_c, feet_l, strict=True)
+                )
             cy_, sy_ = math.cos(tyaw), math.sin(tyaw)
             tx = 0.25 * sx + cy_ * bcx - sy_ * bcy
             ty = 0.25 * sy + sy_ * bcx + cy_ * bcy
@@ -358,13 +386,34 @@ class AStarStepPlanner(StepPlanner):
             if not ok.any():  # (array methods, not np.any: the inner loop pays for every wrapper)
                 continue
             cand, cxy = cand[ok], cxy[ok]
+            # the estimated torso yaw after the move, from the sums above (one foot changed)
+            fx, fy = (x0, x1, x2, x3)[li], (y0, y1, y2, y3)[li]
+            sg = yaw_sign[li]
+            nyaw = np.arctan2(vy + sg * (cxy[:, 1] - fy), vx + sg * (cxy[:, 0] - fx))
+            shift_penalty = None
+            if c.w_shift > 0:
+                # the heading the gait will use: the 2-D Kabsch fit of the base state to the
+                # new stance (fit_torso_xy_yaw), linear in each foot, so one foot's update
+                ax, ay = base_c[li]
+                ddx, ddy = cxy[:, 0] - fx, cxy[:, 1] - fy
+                kyaw = np.arctan2(k_sin + ax * ddy - ay * ddx, k_cos + ax * ddx + ay * ddy)
+                ok = torso_can_shift(
+                    feet, leg, cxy, kyaw, base, range_r, shift_margin, c.shift_reach_margin_m
+                )
+                if math.isinf(c.w_shift):
+                    if not ok.any():
+                        continue
+                    cand, cxy, nyaw = cand[ok], cxy[ok], nyaw[ok]
+                else:
+                    shift_penalty = np.where(ok, 0.0, c.w_shift)
             next_leg = order[(m + 1) % 4]
             # the parabola's X, Y are along and across the desired torso heading (the report's world
             # X, Y for a robot heading along +x): a sideways dodge can be cheaper than an overshoot
             wx, wy = cxy[:, 0] - dx, cxy[:, 1] - dy
             ex, ey = cs * wx + sn * wy, cs * wy - sn * wx
             step_cost = c.w_x * ex * ex + c.w_y * ey * ey + c.w_c * cost_c[cand]
-            fx, fy = (x0, x1, x2, x3)[li], (y0, y1, y2, y3)[li]
+            if shift_penalty is not None:
+                step_cost = step_cost + shift_penalty
             if c.w_stability > 0:
                 if c.stability_point == "support_centroid":
                     margin = centroid_margin_moved(feet, leg, next_leg, cxy)
@@ -373,9 +422,7 @@ class AStarStepPlanner(StepPlanner):
                     new_feet[:, li] = cxy
                     margin = stance_margin(new_feet, next_leg, "torso", base)
                 step_cost = step_cost + c.w_stability * np.maximum(0.0, target_m - margin)
-            # the estimated torso after the move, from the sums above (one foot changed)
-            sg = yaw_sign[li]
-            nyaw = np.arctan2(vy + sg * (cxy[:, 1] - fy), vx + sg * (cxy[:, 0] - fx))
+            # the estimated torso position after the move
             ntx = 0.25 * (sx - fx + cxy[:, 0])
             nty = 0.25 * (sy - fy + cxy[:, 1])
             if bcx or bcy:  # an off-centre torso: the rotated base-state mean taken off

@@ -143,3 +143,69 @@ def move_is_valid(
         ok &= ~((first * v[:, t] <= 0) & (v[:, t + 1] * v[:, t + 2] <= 0))
     ok &= v[:, 6] < 0
     return ok
+
+
+def _barycentric_grid(n: int) -> np.ndarray:
+    """``(k, 3)`` weights of the points of an ``n``-subdivision grid over a triangle."""
+    i, j = np.meshgrid(np.arange(n + 1), np.arange(n + 1))
+    keep = i + j <= n
+    a, b = i[keep] / n, j[keep] / n
+    return np.column_stack([1.0 - a - b, a, b])
+
+
+_GRID = _barycentric_grid(12)  # 91 points: a spacing of 1/12 of the triangle
+
+
+def triangle_samples(tri_xy: np.ndarray, margin: float) -> np.ndarray:
+    """``(k, 2)`` points of a barycentric grid over the triangle ``tri_xy`` ``(3, 2)`` that
+    lie at least ``margin`` inside it (k may be 0)."""
+    t = np.asarray(tri_xy, dtype=np.float64)[:, :2]
+    pts = _GRID @ t
+    e = t[[1, 2, 0]] - t  # edges p -> q
+    area2 = e[0, 1] * e[2, 0] - e[0, 0] * e[2, 1]  # (t1 - t0) x (t2 - t0): the winding
+    length = np.hypot(e[:, 0], e[:, 1])
+    if abs(area2) < 1e-12 or length.min() < 1e-12:
+        return np.empty((0, 2))
+    # signed distance of every point to each edge's line, positive inside either winding
+    cross = e[:, 0] * (pts[:, 1, None] - t[:, 1]) - e[:, 1] * (pts[:, 0, None] - t[:, 0])
+    inside = (np.sign(area2) * cross / length).min(axis=1)
+    return pts[inside >= margin]
+
+
+def torso_can_shift(
+    feet_xy: np.ndarray,
+    leg: int,
+    cand_xy: np.ndarray,
+    yaw: np.ndarray,
+    base_state: np.ndarray,
+    range_radius: np.ndarray,
+    margin: float,
+    reach_margin: float = 0.0,
+) -> np.ndarray:
+    """``(n,)``: whether the crawl gait can place the torso for limb ``leg`` moving from
+    ``feet_xy`` ``(4, 2)`` to each ``cand_xy``: some point at least ``margin`` inside the
+    triangle of the three feet that stay lies in all five range circles (the four feet now
+    and the landing, each centred on the foot minus its base-state offset turned to the
+    torso heading ``yaw`` (n,); ``quadnav.gait.support_region.torso_target``'s region).
+    ``reach_margin`` shrinks the circles: the point must be that far inside every limb's
+    range, not on its rim, so the IK keeps some slack. Tested on a grid of points of the
+    triangle, so a region smaller than the grid's spacing (1/12 of the triangle) can be
+    missed: the rule errs towards rejecting."""
+    f = np.asarray(feet_xy, dtype=np.float64)[:, :2]
+    c = np.asarray(cand_xy, dtype=np.float64)[:, :2]
+    i = leg - 1
+    pts = triangle_samples(f[[k for k in range(4) if k != i]], margin)
+    if len(pts) == 0:
+        return np.zeros(len(c), dtype=bool)
+    base = np.asarray(base_state, dtype=np.float64)
+    limbs = [0, 1, 2, 3, i]
+    cs, sn = np.cos(yaw)[:, None], np.sin(yaw)[:, None]  # (n, 1)
+    # circle centres (n, 5): each foot (the landing last) minus its turned base-state offset
+    fx = np.concatenate([np.broadcast_to(f[:, 0], (len(c), 4)), c[:, :1]], axis=1)
+    fy = np.concatenate([np.broadcast_to(f[:, 1], (len(c), 4)), c[:, 1:2]], axis=1)
+    bx, by = base[limbs, 0], base[limbs, 1]
+    cx, cy = fx - (cs * bx - sn * by), fy - (sn * bx + cs * by)
+    r2 = np.maximum(np.asarray(range_radius, dtype=np.float64)[limbs] - reach_margin, 0.0) ** 2
+    dx = pts[:, 0, None, None] - cx  # (k, n, 5)
+    dy = pts[:, 1, None, None] - cy
+    return ((dx * dx + dy * dy) <= r2).all(axis=2).any(axis=0)

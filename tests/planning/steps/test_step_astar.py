@@ -196,6 +196,7 @@ def test_the_plan_is_deterministic(flat, robot, reach):
         ({"heuristic": "magic"}, "planner.steps.heuristic=magic"),
         ({"stability_point": "knee"}, "planner.steps.stability_point=knee"),
         ({"successor_radius": 0.0}, "planner.steps.successor_radius=0.0"),
+        ({"w_shift": -1.0}, "planner.steps.w_shift=-1.0"),
         ({"w_typo": 1.0}, "unknown parameter"),
     ],
 )

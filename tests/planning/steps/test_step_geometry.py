@@ -102,3 +102,35 @@ def test_path_track_projects_and_clamps():
     np.testing.assert_allclose(track.pose_at(9.0), [2.0, 2.0, np.pi / 2])
     single = PathTrack(np.array([[1.0, 1.0, 0.3]]))
     np.testing.assert_allclose(single.pose_at(single.project(np.zeros(2)) + 0.2), [1.0, 1.0, 0.3])
+
+
+def test_torso_can_shift_agrees_with_the_gaits_support_region():
+    """Where the check says yes, the crawl's own region (support triangle shrunk by the
+    margin, intersected with the five range circles) is non-empty; a landing far out of
+    range is refused; and most feasible moves are found (the grid misses only slivers)."""
+    from quadnav.gait.support_region import fit_torso_xy_yaw, torso_target
+    from quadnav.planning.steps.validity import torso_can_shift
+
+    rng = np.random.default_rng(4)
+    base = np.array([[0.67, 0.61], [0.67, -0.61], [-0.67, -0.61], [-0.67, 0.61]])
+    radii, margin = np.full(4, 0.3), 0.05
+    said, region = [], []
+    for _ in range(300):
+        feet = base + rng.normal(0.0, 0.08, (4, 2))
+        leg = int(rng.integers(1, 5))
+        land = feet[leg - 1] + rng.normal(0.0, 0.25, 2)
+        after = feet.copy()
+        after[leg - 1] = land
+        _, yaw = fit_torso_xy_yaw(after, base)
+        ok = torso_can_shift(feet, leg, land[None], np.array([yaw]), base, radii, margin)[0]
+        z = np.zeros((4, 1))
+        target = torso_target(
+            np.hstack([feet, z]), np.hstack([after, z]), leg, yaw, base, radii, margin
+        )
+        said.append(ok)
+        region.append(not target.empty)
+    said, region = np.array(said), np.array(region)
+    assert not np.any(said & ~region)  # never a yes the gait cannot serve
+    assert said.sum() >= 0.8 * region.sum() and 0 < region.sum() < len(region)
+    far = torso_can_shift(base, 3, base[2:3] + [3.0, 0.0], np.zeros(1), base, radii, margin)
+    assert not far[0]

@@ -8,6 +8,7 @@ from hydra.core.global_hydra import GlobalHydra
 
 from quadnav.config import build, compose
 from quadnav.errors import StageFailure
+from quadnav.gait.support_region import fit_torso_xy_yaw, torso_target
 from quadnav.maps.cost import CostModel
 from quadnav.maps.height import HeightMapper
 from quadnav.maps.terrain import terrain_maps
@@ -29,8 +30,8 @@ def _compose(*overrides: str):
 class Inputs:
     """Everything the steps stage receives, made by the stages before it (as pipeline.run does)."""
 
-    def __init__(self, world_name: str) -> None:
-        cfg = _compose(f"world={world_name}")
+    def __init__(self, world_name: str, *overrides: str) -> None:
+        cfg = _compose(f"world={world_name}", *overrides)
         self.cfg = cfg
         self.world = build(cfg.world, WorldGenerator, "world").build()
         self.robot = build(cfg.robot, RobotModel, "robot")
@@ -137,3 +138,30 @@ def test_the_stability_term_widens_the_support(name):
     inputs, plan = world_plan(name)
     report = build({**inputs.cfg.planner.steps, "w_stability": 0.0}, StepPlanner, "planner/steps")
     assert plan.min_stability_margin_m >= inputs.plan(report).min_stability_margin_m
+
+
+def empty_support_regions(inputs: Inputs, plan) -> int:
+    """How many of the plan's steps leave the crawl no torso position (the gait's own test)."""
+    spec, radii = inputs.robot.spec, inputs.robot.reach.range_radius
+    empty = 0
+    for k in range(plan.n_steps):
+        leg, before, after = int(plan.legs[k]), plan.before(k), plan.stances[k]
+        _, heading = fit_torso_xy_yaw(after[:, :2], spec.base_state)
+        target = torso_target(
+            before, after, leg, heading, spec.base_state, radii, spec.support_margin
+        )
+        empty += int(target.empty)
+    return empty
+
+
+def test_every_step_leaves_the_crawl_a_torso_position():
+    """On this rough world the report's planner (w_shift=0) picks landings no torso position
+    serves, and the crawl's IK then fails for a step or two (373 IK failures); with the
+    shift check (the default) every step's support region is non-empty."""
+    inputs = Inputs("fractal", "seed=1")
+    plan = inputs.plan()
+    assert empty_support_regions(inputs, plan) == 0
+    cfg = inputs.cfg.planner.steps.copy()
+    cfg.w_shift = 0.0
+    report = inputs.plan(build(cfg, StepPlanner, "planner/steps"))
+    assert empty_support_regions(inputs, report) > 0
