@@ -27,6 +27,11 @@ goal_tolerance_m: 0.2
 # stop the pipeline after a stage: world, robot, maps, body, steps, motion, sim (null = all)
 stop_after: null
 
+# the MCAP trace (trace.mcap)
+trace:
+  rate_hz: null      # the per-tick topics (/tf, joints, feet, metrics, /sim/...) at this rate (Hz);
+                     # null = every control tick (100 Hz: ~58 MB for a flat run, 10 Hz: a tenth)
+
 hydra:
   job:
     name: quadnav  # the app's name in --help and its log file (quadnav.log), not the module's

@@ -71,6 +71,9 @@ class RunState:
 
 
 def build_components(cfg: DictConfig) -> Components:
+    from quadnav.io.trace import TraceOptions  # (mcap and its kin load when a run ends)
+
+    TraceOptions.from_cfg(cfg)  # checked with the stages, so a bad value fails before a run
     return Components(
         world=build(cfg.world, WorldGenerator, "world"),
         heightmap=build(cfg.heightmap, HeightMapper, "heightmap"),

@@ -17,6 +17,7 @@ BAD_INPUT = {
     "resolution zero": (["heightmap.resolution=0"], "heightmap.resolution=0"),
     "typo in a key": (["planner.body.dxx=0.1"], "dxx"),
     "wrong type": (["planner.body.dx=fail"], "planner.body.dx=fail"),
+    "trace rate": (["trace.rate_hz=-5"], "trace.rate_hz=-5"),
 }
 
 

@@ -27,6 +27,7 @@ import gc
 import logging
 import os
 from contextlib import contextmanager
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
@@ -36,6 +37,7 @@ from mcap.writer import Writer
 from omegaconf import DictConfig, OmegaConf
 from scipy.spatial.transform import Rotation
 
+from quadnav.errors import ConfigError
 from quadnav.io import trace_topics as T
 from quadnav.io.foxglove_schemas import schema_bytes
 
@@ -194,6 +196,35 @@ def write_trace(path: str | Path, cfg: DictConfig | None, state) -> Path:
     if problems:
         raise TraceIncomplete(f"{path.name} written without: " + "; ".join(problems))
     return path
+
+
+@dataclass(frozen=True)
+class TraceOptions:
+    """The config's ``trace`` keys: how much of the motion the trace keeps."""
+
+    rate_hz: float | None = None  # the per-tick topics at this rate; None: every control tick
+
+    @classmethod
+    def from_cfg(cls, cfg: DictConfig | None) -> TraceOptions:
+        """The options of ``cfg.trace`` (absent: the defaults); ConfigError names a bad key."""
+        node = cfg.get("trace") if cfg is not None else None
+        rate = None if node is None else node.get("rate_hz")
+        if rate is None:
+            return cls()
+        if isinstance(rate, bool) or not isinstance(rate, int | float) or not rate > 0:
+            raise ConfigError(
+                f"trace.rate_hz={rate}: must be a number > 0 (Hz), or null for every control tick"
+            )
+        return cls(float(rate))
+
+    def ticks(self, n: int, dt: float) -> np.ndarray:
+        """Indices of the ticks (``dt`` apart) to write: all of them, or one every
+        ``1 / rate_hz`` seconds; the first and the last always."""
+        if self.rate_hz is None or n == 0:
+            return np.arange(n)
+        stride = max(1, round(1.0 / (self.rate_hz * dt)))
+        idx = np.arange(0, n, stride)
+        return idx if idx[-1] == n - 1 else np.append(idx, n - 1)
 
 
 @contextmanager
@@ -448,8 +479,9 @@ def _write_motion(trace: TraceWriter, state, cfg=None) -> None:
     times = motion.times
     torsos = np.asarray(motion.torso, dtype=float)
     qs = np.asarray(motion.joints, dtype=float)
-    for first in range(0, motion.n_ticks, _FK_CHUNK):
-        chunk = slice(first, first + _FK_CHUNK)
+    ticks = TraceOptions.from_cfg(cfg).ticks(motion.n_ticks, motion.dt)
+    for first in range(0, len(ticks), _FK_CHUNK):
+        chunk = ticks[first : first + _FK_CHUNK]
         # forward kinematics of a chunk of ticks in one batched call
         rel = (
             _relative_link_poses(robot, torsos[chunk], qs[chunk])
@@ -457,8 +489,7 @@ def _write_motion(trace: TraceWriter, state, cfg=None) -> None:
             else None
         )
         rel_rows = None if rel is None else rel.tolist()  # plain floats: cheap dicts below
-        for j in range(len(torsos[chunk])):
-            k = first + j
+        for j, k in enumerate(chunk.tolist()):
             t = float(times[k])
             link_rel = None if rel is None else rel_rows[j]
             trace.write(T.TF, t, {"transforms": _transforms(t, torsos[k], link_rel, links)})
@@ -567,6 +598,7 @@ def _write_sim(trace: TraceWriter, state, cfg=None) -> None:
             {"deletions": [], "entities": _link_entities(robot, T.SIM_PREFIX, T.SIM_LINK_COLOR)},
         )
     idx = sim_ticks(t_all, dt)
+    idx = idx[TraceOptions.from_cfg(cfg).ticks(len(idx), dt)]  # one per motion tick kept
     torso = np.asarray(rec["torso"], dtype=float)[idx]
     q = np.asarray(rec["joints"], dtype=float)[idx]
     metrics = _sim_metric_arrays(rec, idx, motion)

@@ -11,8 +11,9 @@ import pytest
 from mcap.reader import make_reader
 from omegaconf import OmegaConf
 
+from quadnav.errors import ConfigError
 from quadnav.io import trace_topics as T
-from quadnav.io.trace import TraceIncomplete, write_trace
+from quadnav.io.trace import TraceIncomplete, TraceOptions, write_trace
 from tests.io.synthetic import SLOPE, StandInRobot, make_state
 
 CFG = OmegaConf.create(
@@ -181,3 +182,32 @@ def test_trace_leaves_a_disabled_collector_disabled(tmp_path, full_state):
         assert not gc.isenabled()
     finally:
         gc.enable()
+
+
+def test_trace_rate_keeps_one_tick_in_k_and_the_last():
+    every = TraceOptions()
+    np.testing.assert_array_equal(every.ticks(5, 0.01), np.arange(5))
+    ten = TraceOptions(rate_hz=10.0)
+    np.testing.assert_array_equal(ten.ticks(101, 0.01), np.arange(0, 101, 10))
+    np.testing.assert_array_equal(ten.ticks(95, 0.01), [*range(0, 95, 10), 94])
+    np.testing.assert_array_equal(TraceOptions(rate_hz=1e3).ticks(4, 0.01), np.arange(4))
+    assert TraceOptions.from_cfg(OmegaConf.create({"trace": {"rate_hz": None}})) == every
+    with pytest.raises(ConfigError, match="trace.rate_hz=0"):
+        TraceOptions.from_cfg(OmegaConf.create({"trace": {"rate_hz": 0}}))
+
+
+def test_trace_rate_thins_the_per_tick_topics(tmp_path, full_state):
+    n, dt = full_state.motion.n_ticks, full_state.motion.dt
+    rate = 1.0 / (3 * dt)  # one tick in three
+    write_trace(tmp_path / "all.mcap", CFG, full_state)
+    slow = OmegaConf.merge(CFG, {"trace": {"rate_hz": rate}})
+    write_trace(tmp_path / "slow.mcap", slow, full_state)
+    _, every, _, _ = read_trace(tmp_path / "all.mcap")
+    _, thin, _, _ = read_trace(tmp_path / "slow.mcap")
+    kept = len(TraceOptions(rate_hz=rate).ticks(n, dt))
+    assert kept == len(range(0, n, 3)) + (0 if (n - 1) % 3 == 0 else 1) < n
+    for topic in ("/tf", "/joint_states", "/metrics"):
+        assert len(every[topic]) == n and len(thin[topic]) == kept, topic
+    # the maps and the plan are written once either way; the last tick is kept
+    assert len(thin["/map/height"]) == len(every["/map/height"])
+    assert thin["/tf"][-1][0] == every["/tf"][-1][0]

@@ -165,3 +165,6 @@ def test_every_step_leaves_the_crawl_a_torso_position():
     cfg.w_shift = 0.0
     report = inputs.plan(build(cfg, StepPlanner, "planner/steps"))
     assert empty_support_regions(inputs, report) > 0
+    cfg.w_shift = 10.0  # a price instead of a ban: paid nowhere here, as alternatives exist
+    priced = inputs.plan(build(cfg, StepPlanner, "planner/steps"))
+    assert empty_support_regions(inputs, priced) == 0
