@@ -192,10 +192,7 @@ class Traversability:
         """``region`` (xmin, ymin, xmax, ymax) shrunk to where a state at one of ``yaws`` can
         have all four feet on the cost map: outside it, every such state is untraversable
         (rule 1), so a planner's lattice need not reach there."""
-        yaws = np.asarray(yaws, np.float64).reshape(-1, 1)
-        c, s = np.cos(yaws), np.sin(yaws)
-        ox = c * self.base[:, 0] - s * self.base[:, 1]  # (K, 4) foot offsets
-        oy = s * self.base[:, 0] + c * self.base[:, 1]
+        ox, oy = self._offsets(self.base, yaws)  # (K, 4) foot offsets
         xmin, ymin, xmax, ymax = self.cost_map.bounds
         h = 0.5 * self.cost_map.resolution
         tol = 1e-9  # keep states exactly on the edge
@@ -244,17 +241,12 @@ class Traversability:
         cost = LatticeSampler(self.cost_map, xs, ys, reach)
         need_z = self.max_spread is not None or self.clearance is not None
         height = LatticeSampler(self.height_map, xs, ys, reach) if need_z else None
-        c, s = np.cos(yaws)[:, None], np.sin(yaws)[:, None]
-        feet_x, feet_y = (
-            c * self.base[:, 0] - s * self.base[:, 1],
-            s * self.base[:, 0] + c * self.base[:, 1],
-        )
+        feet_x, feet_y = self._offsets(self.base, yaws)  # (K, 4)
         runs = [cost.inside(feet_x, feet_y)]  # (K, 4 feet, 4)
         if height is not None:
             runs.append(height.inside(feet_x, feet_y))
         if self.clearance is not None:
-            body_x = c * self.body_pts[:, 0] - s * self.body_pts[:, 1]
-            body_y = s * self.body_pts[:, 0] + c * self.body_pts[:, 1]
+            body_x, body_y = self._offsets(self.body_pts, yaws)
             runs.append(height.inside(body_x, body_y))
         runs = np.concatenate(runs, axis=1)
         # the states with every lookup inside the maps: one run of rows and columns per yaw
@@ -284,12 +276,18 @@ class Traversability:
             out[k] = nan_outside(total, (j0[k], j1[k], i0[k], i1[k]), np.inf)
         return out
 
+    @staticmethod
+    def _offsets(pts: np.ndarray, yaws) -> tuple[np.ndarray, np.ndarray]:
+        """World x and y offsets ``(K, P)`` of the body-frame points ``pts`` (P, 2) turned to
+        each of the yaws ``(K,)``."""
+        yaws = np.asarray(yaws, np.float64).reshape(-1, 1)
+        c, s = np.cos(yaws), np.sin(yaws)
+        return c * pts[:, 0] - s * pts[:, 1], s * pts[:, 0] + c * pts[:, 1]
+
     def _points(self, pts: np.ndarray, xs, ys, yaws) -> tuple[np.ndarray, np.ndarray]:
         """x ``(K*P, nx)``, y ``(K*P, ny)`` of the body-frame points ``pts`` (P, 2) at each yaw."""
-        c, s = np.cos(yaws)[:, None], np.sin(yaws)[:, None]
-        ox = (c * pts[:, 0] - s * pts[:, 1]).reshape(-1, 1)
-        oy = (s * pts[:, 0] + c * pts[:, 1]).reshape(-1, 1)
-        return xs + ox, ys + oy
+        ox, oy = self._offsets(pts, yaws)
+        return xs + ox.reshape(-1, 1), ys + oy.reshape(-1, 1)
 
     def _cost_chunk(self, xs, ys, yaws) -> np.ndarray:
         k, f, ny, nx = len(yaws), len(self.base), len(ys), len(xs)

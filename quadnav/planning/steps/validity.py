@@ -17,6 +17,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from quadnav.planning.steps.stability import triangle_margin
+
 # limb indices (limb - 1): FL=0, FR=1, BR=2, BL=3
 _LEFT_RIGHT = ((0, 1), (3, 2))  # front segment, back segment
 _FRONT_BACK = ((0, 3), (1, 2))  # left segment, right segment
@@ -158,18 +160,10 @@ _GRID = _barycentric_grid(12)  # 91 points: a spacing of 1/12 of the triangle
 
 def triangle_samples(tri_xy: np.ndarray, margin: float) -> np.ndarray:
     """``(k, 2)`` points of a barycentric grid over the triangle ``tri_xy`` ``(3, 2)`` that
-    lie at least ``margin`` inside it (k may be 0)."""
+    lie at least ``margin`` inside it (k may be 0; a degenerate triangle has none)."""
     t = np.asarray(tri_xy, dtype=np.float64)[:, :2]
     pts = _GRID @ t
-    e = t[[1, 2, 0]] - t  # edges p -> q
-    area2 = e[0, 1] * e[2, 0] - e[0, 0] * e[2, 1]  # (t1 - t0) x (t2 - t0): the winding
-    length = np.hypot(e[:, 0], e[:, 1])
-    if abs(area2) < 1e-12 or length.min() < 1e-12:
-        return np.empty((0, 2))
-    # signed distance of every point to each edge's line, positive inside either winding
-    cross = e[:, 0] * (pts[:, 1, None] - t[:, 1]) - e[:, 1] * (pts[:, 0, None] - t[:, 0])
-    inside = (np.sign(area2) * cross / length).min(axis=1)
-    return pts[inside >= margin]
+    return pts[triangle_margin(pts, t) >= margin]
 
 
 def torso_can_shift(
