@@ -14,7 +14,7 @@ from hydra.core.hydra_config import HydraConfig
 from hydra.types import RunMode
 from omegaconf import DictConfig
 
-from quadnav.errors import QuadnavError
+from quadnav.errors import MissingDependency, QuadnavError
 from quadnav.paths import CONF_DIR
 
 log = logging.getLogger("quadnav")
@@ -33,8 +33,7 @@ def _app(cfg: DictConfig) -> dict | None:
         if multirun:  # the row is written; let the sweep go on
             log.error("%s: %s", out_dir, exc)
             return None
-        print(f"quadnav: error: {exc}", file=sys.stderr)
-        sys.exit(2)
+        _exit_on(exc)
     status = row.get("status")
     summary = f"quadnav: {row.get('world')}: {status}" + (
         f" ({row.get('message')})" if row.get("message") else ""
@@ -49,11 +48,23 @@ def main() -> None:
     """``quadnav [overrides...]``: check the overrides compose, then run the Hydra app."""
     from quadnav.overrides import check_overrides
 
-    problem = check_overrides(sys.argv[1:])
+    try:
+        problem = check_overrides(sys.argv[1:])
+    except MissingDependency as exc:
+        _exit_on(exc)
     if problem:
         print(f"quadnav: error: {problem}", file=sys.stderr)
         sys.exit(2)
     _app()
+
+
+def _exit_on(exc: QuadnavError) -> None:
+    """One line on stderr; exit 3 for a missing package, 2 for bad input."""
+    if isinstance(exc, MissingDependency):
+        print(f"quadnav: missing dependency: {exc}", file=sys.stderr)
+        sys.exit(3)
+    print(f"quadnav: error: {exc}", file=sys.stderr)
+    sys.exit(2)
 
 
 def report_main(argv: list[str] | None = None) -> None:

@@ -21,7 +21,7 @@ from hydra.errors import InstantiationException
 from hydra.utils import instantiate
 from omegaconf import DictConfig, OmegaConf
 
-from quadnav.errors import ConfigError
+from quadnav.errors import ConfigError, missing_dependency
 from quadnav.paths import CONF_DIR
 
 T = TypeVar("T")
@@ -44,9 +44,12 @@ def build(cfg: DictConfig | dict[str, Any], base: type[T], group: str, **kwargs:
             obj = instantiate(cfg, _convert_="all", _partial_=True)(**kwargs)
         else:
             obj = instantiate(cfg, _convert_="all")
-    except InstantiationException as exc:
-        raise ConfigError(f"{group}: _target_={target}: {_cause(exc, group)}") from exc
-    except Exception as exc:  # a constructor's own validation error
+    except Exception as exc:  # a constructor's own validation error, or a missing package
+        missing = missing_dependency(exc, f"needed to build {group}: {target}")
+        if missing is not None:
+            raise missing from exc
+        if isinstance(exc, InstantiationException):
+            raise ConfigError(f"{group}: _target_={target}: {_cause(exc, group)}") from exc
         raise ConfigError(f"{group}: _target_={target}: {exc}") from exc
     if not isinstance(obj, base):  # a factory function's result
         raise ConfigError(
@@ -91,6 +94,9 @@ def _locate(target: str, group: str) -> Any:
         except ModuleNotFoundError as exc:
             if exc.name is not None and name.startswith(exc.name):
                 continue  # this prefix does not exist: try a shorter one
+            missing = missing_dependency(exc, f"imported by {name}, the {group} option's module")
+            if missing is not None and not parts[0].startswith(missing.package):
+                raise missing from exc
             raise ConfigError(
                 f"{group}: _target_={target}: cannot import it: importing {name} failed ({exc})"
             ) from exc

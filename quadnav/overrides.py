@@ -14,7 +14,7 @@ from hydra.errors import HydraException, OverrideParseException
 from omegaconf.errors import OmegaConfBaseException
 
 from quadnav.config import compose
-from quadnav.errors import QuadnavError
+from quadnav.errors import MissingDependency, QuadnavError
 
 # Flags the Hydra app takes that are not overrides (and the ones after which it only prints)
 _FLAGS = {"-m", "--multirun"}
@@ -100,6 +100,8 @@ def _build_problem(cfg) -> str | None:
         # these two need a physics client and a world to build: check their class only
         check_target(cfg.robot, RobotModel, "robot")
         check_target(cfg.collision, CollisionChecker, "collision")
+    except MissingDependency:
+        raise  # not a problem of the overrides: the caller reports it as what it is
     except QuadnavError as exc:
         return _one_line(exc)
     return None

@@ -25,7 +25,7 @@ from omegaconf import DictConfig, OmegaConf
 
 from quadnav.collision.base import CollisionChecker
 from quadnav.config import build
-from quadnav.errors import ConfigError, QuadnavError, StageFailure
+from quadnav.errors import ConfigError, QuadnavError, StageFailure, missing_dependency
 from quadnav.gait.base import Gait, Motion
 from quadnav.io import pickles
 from quadnav.io.provenance import provenance
@@ -194,6 +194,11 @@ def run(cfg: DictConfig, out_dir: str | Path, skip_complete: bool = True) -> dic
         _finish(cfg, state, row, out_dir, complete=False)
         raise
     except Exception as exc:
+        missing = missing_dependency(exc, f"in the {stage} stage")
+        if missing is not None:  # the environment, not the run: say so, like bad input
+            row.update(status="error", failed_stage=stage, message=str(missing))
+            _finish(cfg, state, row, out_dir, complete=False)
+            raise missing from exc
         # a bug, not an outcome: recorded, but left incomplete so a re-run tries again
         row.update(status="error", failed_stage=stage, message=f"{type(exc).__name__}: {exc}")
         (out_dir / "error.log").write_text(traceback.format_exc())

@@ -11,10 +11,16 @@ REPO = Path(__file__).resolve().parents[1]
 
 
 def run_cli(
-    *args: str, cwd: Path | None = None, timeout: float = 600, module: str = "quadnav"
+    *args: str,
+    cwd: Path | None = None,
+    timeout: float = 600,
+    module: str = "quadnav",
+    extra_path: tuple[Path, ...] = (),
 ) -> subprocess.CompletedProcess:
-    """Run ``python -m quadnav ARGS`` (or another module) the way a user would."""
-    env = {**os.environ, "PYTHONPATH": str(REPO), "OMP_NUM_THREADS": "1", "HYDRA_FULL_ERROR": "0"}
+    """Run ``python -m quadnav ARGS`` (or another module) the way a user would
+    (``extra_path``: folders of the user's own modules, put on PYTHONPATH)."""
+    path = os.pathsep.join(str(p) for p in (*extra_path, REPO))
+    env = {**os.environ, "PYTHONPATH": path, "OMP_NUM_THREADS": "1", "HYDRA_FULL_ERROR": "0"}
     return subprocess.run(
         [sys.executable, "-m", module, *args],
         cwd=cwd or REPO,
