@@ -15,6 +15,7 @@ from hydra.types import RunMode
 from omegaconf import DictConfig
 
 from quadnav.errors import MissingDependency, QuadnavError
+from quadnav.io.results import NOT_FAILED
 from quadnav.paths import CONF_DIR
 
 log = logging.getLogger("quadnav")
@@ -39,7 +40,7 @@ def _app(cfg: DictConfig) -> dict | None:
         f" ({row.get('message')})" if row.get("message") else ""
     )
     print(f"{summary} -> {out_dir}")
-    if status != "ok" and not row.get("skipped") and not multirun:
+    if status not in NOT_FAILED and not row.get("skipped") and not multirun:
         sys.exit(1)
     return row
 

@@ -37,6 +37,7 @@ from quadnav.planning.body.base import BodyPath, BodyPlanner
 from quadnav.planning.steps.base import FootstepPlan, StepPlanner
 from quadnav.robot.model import RobotModel
 from quadnav.sim.base import Simulator
+from quadnav.verdict import failure_reasons
 from quadnav.world.world import World, WorldGenerator
 
 log = logging.getLogger(__name__)
@@ -139,6 +140,8 @@ def base_row(cfg: DictConfig) -> dict[str, Any]:
         robot=choices.get("robot", cfg.robot.get("name")),
         seed=int(cfg.seed),
         status="running",
+        success=False,  # until judge() finds a clean walk
+        failure_reasons=[],
     )
     row.update({col: backend_label(cfg, choices, g, k) for col, (g, k) in _BACKEND_COLUMNS.items()})
     row.update(provenance(choices=choices, overrides=overrides_of(cfg), seed=int(cfg.seed)))
@@ -178,9 +181,10 @@ def run(cfg: DictConfig, out_dir: str | Path, skip_complete: bool = True) -> dic
             _run_stage(stage, cfg, parts, state, row, rng, out_dir)
             if stage == stop_after:
                 break
-        row["status"] = "ok"
+        judge(row, state, float(cfg.goal_tolerance_m))
     except StageFailure as failure:
         row.update(status=failure.status, failed_stage=stage, message=failure.message)
+        row.update(success=False, failure_reasons=[failure.status])
         row.update({k: v for k, v in failure.metrics.items() if k in row})
     except QuadnavError as exc:
         # bad config or input: the row records it, the caller prints it and exits non-zero
@@ -260,6 +264,35 @@ def _run_stage(
         result = parts.sim.replay(state.motion, state.world, state.robot)
         state.sim = result
         row.update({k: v for k, v in result.items() if k != "trace"})
+
+
+def judge(row: dict[str, Any], state: RunState, tolerance: float) -> None:
+    """``success``, ``failure_reasons`` and ``status`` of a run whose stages all ran.
+
+    Only a walk can succeed: a run stopped before the motion stage is ``stopped``, with
+    ``success`` null (nothing was walked, so nothing was judged).
+    """
+    if state.motion is None:
+        row.update(status="stopped", success=None, failure_reasons=[])
+        return
+    reasons = failure_reasons(row, tolerance, replayed=bool(state.sim))
+    row.update(success=not reasons, failure_reasons=reasons, status=(reasons or ["ok"])[0])
+    if reasons:
+        row["failed_stage"] = "sim" if reasons[0].startswith("sim_") else "motion"
+        row["message"] = "not a clean walk: " + ", ".join(_describe(r, row) for r in reasons)
+
+
+def _describe(reason: str, row: dict[str, Any]) -> str:
+    detail = {
+        "off_goal": lambda: f"{row.get('goal_err_m') or float('nan'):.2f} m from the goal",
+        "ik_failure": lambda: f"{row.get('ik_failures')} ticks",
+        "self_collision": lambda: f"{row.get('self_collision_s') or 0:.2f} s",
+        "env_collision": lambda: f"{row.get('env_collision_s') or 0:.2f} s",
+        "unstable": lambda: f"margin {row.get('min_stability_margin_m') or float('nan'):.3f} m",
+        "sim_fell": lambda: str(row.get("sim_fall_reason") or "fell"),
+        "sim_off_goal": lambda: f"{row.get('sim_goal_err_m') or float('nan'):.2f} m from the goal",
+    }[reason]()
+    return f"{reason} ({detail})"
 
 
 def motion_metrics(motion: Motion, goal, tolerance: float) -> dict[str, Any]:

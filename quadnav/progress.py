@@ -30,7 +30,7 @@ from hydra.core.override_parser.overrides_parser import OverridesParser
 from hydra.experimental.callback import Callback
 from omegaconf import DictConfig
 
-from quadnav.io.results import RESULT_FILE
+from quadnav.io.results import NOT_FAILED, RESULT_FILE
 
 log = logging.getLogger("quadnav.progress")
 
@@ -63,21 +63,39 @@ def _size(override) -> int:
 
 def sweep_status(sweep_dir: Path) -> tuple[int, int]:
     """(finished jobs, failed jobs) from the complete result.json files below ``sweep_dir``."""
-    done = failed = 0
+    rows = _rows(sweep_dir)
+    done = [r for r in rows.values() if r.get("complete")]
+    return len(done), sum(r.get("status") not in NOT_FAILED for r in done)
+
+
+def sweep_failures(sweep_dir: Path) -> dict[str, str]:
+    """Run directory (relative to ``sweep_dir``) -> status of every job that did not succeed.
+
+    For a sweep that has ended: an incomplete row (an error, an interrupted job) is a
+    failure too, since nothing will finish it now.
+    """
+    return {
+        name: str(row.get("status"))
+        for name, row in sorted(_rows(sweep_dir).items())
+        if row.get("status") not in NOT_FAILED or not row.get("complete")
+    }
+
+
+def _rows(sweep_dir: Path) -> dict[str, dict]:
+    rows = {}
     for path in sweep_dir.rglob(RESULT_FILE):
         try:
             row = json.loads(path.read_text())
         except (OSError, ValueError):
             continue
-        if not (isinstance(row, dict) and row.get("complete")):
-            continue  # a job still running, or one interrupted: it will run (again)
-        done += 1
-        failed += row.get("status") != "ok"
-    return done, failed
+        if isinstance(row, dict):
+            rows[str(path.parent.relative_to(sweep_dir))] = row
+    return rows
 
 
 class SweepProgress(Callback):
-    """Prints ``[sweep] 3/30 jobs done, 1 failed`` after every job of a multirun."""
+    """Prints ``[sweep] 3/30 jobs done, 1 failed`` after every job of a multirun, and at the
+    end which jobs failed (then the sweep exits 1)."""
 
     def __init__(self, stream: str = "stderr") -> None:
         self.stream = stream
@@ -104,8 +122,18 @@ class SweepProgress(Callback):
         self._print(f"[sweep] {self._line(sweep_dir)} (last: job {config.hydra.job.num})")
 
     def on_multirun_end(self, config: DictConfig, **kwargs: Any) -> None:
+        """The last line of a sweep; exit 1 when any job failed, naming them.
+
+        Hydra calls the end callbacks in reverse order, so this one (the first registered,
+        in conf/config.yaml) runs after an experiment's report: the table is written first.
+        """
         sweep_dir = Path(config.hydra.sweep.dir)
         self._print(f"[sweep] finished: {self._line(sweep_dir)} -> quadnav-report {sweep_dir}")
+        failures = sweep_failures(sweep_dir)
+        if failures:
+            listed = ", ".join(f"{name} ({status})" for name, status in failures.items())
+            self._print(f"[sweep] {len(failures)} job(s) did not succeed: {listed}")
+            sys.exit(1)
 
     @staticmethod
     def _line(sweep_dir: Path) -> str:

@@ -15,6 +15,8 @@ from typing import Any
 
 import numpy as np
 
+from quadnav.verdict import WALK_FAILURES
+
 RESULT_FILE = "result.json"
 
 # The DESIGN.md columns, in order; every row has all of them (null until a stage fills it).
@@ -29,7 +31,9 @@ RESULT_COLUMNS: tuple[str, ...] = (
     "gait",
     "collision",
     "sim",
+    "success",
     "status",
+    "failure_reasons",
     "failed_stage",
     "message",
     "map_build_s",
@@ -48,15 +52,21 @@ RESULT_COLUMNS: tuple[str, ...] = (
     "motion_duration_s",
 )
 
+# ok: a clean walk to the goal (success); stopped: stop_after ended the run before the walk
+# (not judged); then the planning failures; then the walk failures (quadnav.verdict).
 STATUSES = (
     "ok",
+    "stopped",
     "invalid_start",
     "invalid_goal",
     "no_body_path",
     "no_step_plan",
     "timeout",
     "error",
+    *WALK_FAILURES,
 )
+# statuses that are not failures: a sweep counts every other one as failed
+NOT_FAILED = ("ok", "stopped")
 
 
 def empty_row() -> dict[str, Any]:
@@ -99,8 +109,13 @@ def read_result(path: str | Path) -> dict[str, Any]:
         row = json.loads(path.read_text())
     except (OSError, json.JSONDecodeError) as exc:
         raise ValueError(f"{path}: not a readable result.json ({exc})") from exc
-    if not isinstance(row, dict) or "status" not in row:
-        raise ValueError(f"{path}: not a result row (no 'status')")
+    if not isinstance(row, dict):
+        raise ValueError(f"{path}: not a result row (a JSON {type(row).__name__}, not an object)")
+    for key in ("status", "world"):
+        if not isinstance(row.get(key), str):
+            raise ValueError(
+                f"{path}: not a result row ({key!r} is {row.get(key)!r}, not a string)"
+            )
     return row
 
 

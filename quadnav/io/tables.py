@@ -6,7 +6,8 @@ DataFrame, writes ``table.csv`` (every column) and ``table.md`` (the report's co
 then the rest) into ``--out`` (default: the first DIR), and prints the Markdown table.
 
 - ``--by world planner_body`` groups the runs and aggregates the metrics over the other
-  keys: mean and std of each, the number of runs and the success rate (status ``ok``).
+  keys: mean and std of each, the number of runs and the success rate (the ``success``
+  column: the goal reached by a clean walk, ``quadnav.verdict``).
   A key is a result column (``world``, ``seed``, ``planner_body`` ...) or a config group
   from the row's ``choices`` (``planner/body``, ``experiment`` ...).
 - Failed runs are rows like any other, with their ``status`` and ``message``.
@@ -28,7 +29,7 @@ from pathlib import Path
 
 import pandas as pd
 
-from quadnav.io.results import RESULT_COLUMNS, RESULT_FILE, read_result
+from quadnav.io.results import NOT_FAILED, RESULT_COLUMNS, RESULT_FILE, read_result
 
 # The report's table (section 4): our column -> its heading, in its order.
 REPORT_COLUMNS = {
@@ -75,7 +76,17 @@ CSV_ONLY = (
     "complete",
     "output_errors",
 )
-WORLD_ORDER = ("flat", "obstacle", "fractal", "ramp", "step", "mesh")
+WORLD_ORDER = (
+    "flat",
+    "obstacle",
+    "blocks",
+    "terraces",
+    "fractal",
+    "cinder_blocks",
+    "ramp",
+    "step",
+    "mesh",
+)
 # Counts: shown as integers even when a missing value would make pandas use floats.
 INT_COLUMNS = (
     "seed",
@@ -177,7 +188,9 @@ def layout(df: pd.DataFrame, markdown: bool) -> pd.DataFrame:
             "experiment",
             "planner_body",
             "seed",
+            "success",
             "status",
+            "failure_reasons",
             "failed_stage",
             "message",
         )
@@ -211,7 +224,7 @@ def group(df: pd.DataFrame, by: Sequence[str]) -> pd.DataFrame:
     """Aggregate over all but ``by``: count, success rate, failures, metrics' mean and std."""
     for key in by:
         df = with_key(df, key)
-    ok = df["status"] == "ok"
+    ok = succeeded(df)
     metrics = {}
     for c in df.columns:
         if c not in by and c not in ("seed", "complete", "skipped"):
@@ -255,8 +268,15 @@ def _as_metric(col: pd.Series) -> pd.Series | None:
     return col.map(lambda v: float(v) if v is not None and not pd.isna(v) else float("nan"))
 
 
+def succeeded(df: pd.DataFrame) -> pd.Series:
+    """True for the rows whose ``success`` is true (a row without the column never is)."""
+    if "success" not in df.columns:
+        return pd.Series(False, index=df.index)
+    return df["success"].map(lambda v: v is True or v == 1.0)
+
+
 def _failure_summary(statuses: pd.Series) -> str:
-    counts = statuses[statuses != "ok"].value_counts()
+    counts = statuses[~statuses.isin(NOT_FAILED) & statuses.notna()].value_counts()
     return ", ".join(f"{s} x{n}" for s, n in counts.items())
 
 
@@ -281,9 +301,8 @@ def to_markdown(df: pd.DataFrame, digits: int = 3) -> str:
 
 
 def report_rows() -> pd.DataFrame:
-    rows = [
-        {**r, "source": "report", "experiment": "report", "status": "ok"} for r in REPORT_RESULTS
-    ]
+    # no status or success: the report gives neither, only its five numbers per world
+    rows = [{**r, "source": "report", "experiment": "report"} for r in REPORT_RESULTS]
     return pd.DataFrame(rows)
 
 

@@ -12,6 +12,7 @@ from quadnav.io.tables import REPORT_COLUMNS, main, to_markdown
 def row(world, seed, status="ok", planner="astar", **metrics):
     r = empty_row()
     r.update(world=world, robot="robosimian", seed=seed, planner_body=planner, status=status)
+    r.update(success=status == "ok", failure_reasons=[] if status == "ok" else [status])
     r.update(
         choices={"world": world, "planner/body": planner, "experiment": "paper"},
         overrides=[f"world={world}", f"seed={seed}"],
