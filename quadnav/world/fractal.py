@@ -3,9 +3,22 @@
 Fractional Brownian motion: ``octaves`` layers of smooth value noise (random lattice
 values, cubic-spline interpolated), layer k with wavelength ``wavelength / 2**k`` and weight
 ``roughness**k``. The sum is centred on zero; around the start and goal it is blended down
-to z = 0 within ``flatten_radius`` (plus a smooth ``flatten_blend``), so the robot can
-stand there; last it is scaled so its largest |z| is ``amplitude``.
-The same ``seed`` gives the same world.
+to a flat pad within ``flatten_radius`` (plus a smooth ``flatten_blend``), so the robot can
+stand there. The pad lies at ``pad_height`` (before scaling), or with ``pad_height=null``
+at the noise's own mean around the pose, so it sits in the terrain instead of on a plinth or
+in a pit. Last the terrain is scaled by exactly one of:
+
+- ``median_slope_deg``: the median slope, atan(|grad z|) over the mesh's vertex grid inside
+  the region and outside the pads (radius + blend), becomes this many degrees. A scale of
+  the slopes, which are what a walking robot meets, is the same for every seed; a scale of
+  the heights is not (the largest |z| of a few long waves varies much from seed to seed);
+- ``amplitude``: the largest |z| of the terrain as built becomes this many metres.
+
+The same ``seed`` gives the same world. The defaults (``conf/world/fractal.yaml``) are the
+report's kind of terrain: about 1 m of relief, median slope 14.5 deg, 95th percentile
+25-30 deg. The gentle terrain of earlier versions is ``median_slope_deg=null
+amplitude=0.1 wavelength=2.0 octaves=4 pad_height=0.0 flatten_blend=0.5`` on the old
+region (see worlds/README.md).
 """
 
 from __future__ import annotations
@@ -30,22 +43,41 @@ class FractalWorld(RegionWorldGenerator):
         start: Sequence[float] | None,
         goal: Sequence[float] | None,
         seed: int = 0,
-        amplitude: float = 0.1,
+        median_slope_deg: float | None = 14.5,
+        amplitude: float | None = None,
         roughness: float = 0.5,
-        wavelength: float = 2.0,
-        octaves: int = 4,
+        wavelength: float = 4.0,
+        octaves: int = 5,
         spacing: float = 0.05,
         flatten_radius: float = 1.0,
-        flatten_blend: float = 0.5,
+        flatten_blend: float = 1.0,
+        pad_height: float | None = None,
     ) -> None:
         super().__init__(name, region, start, goal, seed)
-        self.amplitude = finite_number(amplitude, "world.amplitude")
+        if (median_slope_deg is None) == (amplitude is None):
+            raise ConfigError(
+                f"world.median_slope_deg={median_slope_deg}, world.amplitude={amplitude}: "
+                "give exactly one of them (the terrain's scale), the other null"
+            )
+        self.median_slope_deg = (
+            None
+            if median_slope_deg is None
+            else finite_number(median_slope_deg, "world.median_slope_deg")
+        )
+        self.amplitude = None if amplitude is None else finite_number(amplitude, "world.amplitude")
         self.roughness = finite_number(roughness, "world.roughness")
         self.wavelength = finite_number(wavelength, "world.wavelength")
         self.spacing = finite_number(spacing, "world.spacing")
         self.flatten_radius = finite_number(flatten_radius, "world.flatten_radius")
         self.flatten_blend = finite_number(flatten_blend, "world.flatten_blend")
-        if self.amplitude < 0:
+        self.pad_height = (
+            None if pad_height is None else finite_number(pad_height, "world.pad_height")
+        )
+        if self.median_slope_deg is not None and not 0 <= self.median_slope_deg < 90:
+            raise ConfigError(
+                f"world.median_slope_deg={median_slope_deg}: must be in [0, 90) degrees"
+            )
+        if self.amplitude is not None and self.amplitude < 0:
             raise ConfigError(f"world.amplitude={amplitude}: must be >= 0 (metres)")
         if not 0 < self.roughness <= 1:
             raise ConfigError(
@@ -67,6 +99,21 @@ class FractalWorld(RegionWorldGenerator):
             raise ConfigError(f"world.octaves={octaves!r}: must be an integer in [1, 12]")
         self.octaves = octaves
 
+    @property
+    def pad_radius(self) -> float:
+        """Distance from the start and goal within which the pads shape the terrain (m)."""
+        return self.flatten_radius + self.flatten_blend
+
+    def walked_mask(
+        self, gx: np.ndarray, gy: np.ndarray, region: Region, start: Pose2, goal: Pose2
+    ) -> np.ndarray:
+        """The points (gx, gy) inside ``region`` and outside both pads (radius + blend)."""
+        xmin, ymin, xmax, ymax = region
+        inside = (gx >= xmin) & (gx <= xmax) & (gy >= ymin) & (gy <= ymax)
+        for pose in (start, goal):
+            inside &= np.hypot(gx - pose[0], gy - pose[1]) > self.pad_radius
+        return inside
+
     def heights(self, xs: np.ndarray, ys: np.ndarray, start: Pose2, goal: Pose2) -> np.ndarray:
         """z[iy, ix] of the surface at the grid (xs[ix], ys[iy])."""
         rng = np.random.default_rng(self.seed)
@@ -82,10 +129,24 @@ class FractalWorld(RegionWorldGenerator):
             z += self.roughness**k * map_coordinates(lattice, coords, order=3, mode="nearest")
         z -= z.mean()
         if self.flatten_radius > 0 or self.flatten_blend > 0:
-            z *= np.minimum(self._flatten(gx, gy, start), self._flatten(gx, gy, goal))
-        peak = np.abs(z).max()
-        if peak > 0:  # scaled last, so the amplitude is the terrain's largest |z| as built
-            z *= self.amplitude / peak
+            if self.pad_height is not None:  # both pads at one level
+                keep = np.minimum(self._flatten(gx, gy, start), self._flatten(gx, gy, goal))
+                z = self.pad_height + keep * (z - self.pad_height)
+            else:  # each pad at the noise's mean around it
+                for pose in (start, goal):
+                    near = np.hypot(gx - pose[0], gy - pose[1]) <= self.pad_radius
+                    level = float(z[near].mean()) if near.any() else 0.0
+                    z = level + self._flatten(gx, gy, pose) * (z - level)
+        if self.median_slope_deg is not None:
+            dzy, dzx = np.gradient(z, ys, xs)
+            walked = self.walked_mask(gx, gy, self._region(), start, goal)
+            median = float(np.median(np.hypot(dzx, dzy)[walked])) if walked.any() else 0.0
+            if median > 0:  # scaled last, so the median slope is the terrain's as built
+                z *= np.tan(np.radians(self.median_slope_deg)) / median
+        else:
+            peak = np.abs(z).max()
+            if peak > 0:  # scaled last, so the amplitude is the terrain's largest |z| as built
+                z *= self.amplitude / peak
         return z
 
     def _flatten(self, gx: np.ndarray, gy: np.ndarray, pose: Pose2) -> np.ndarray:

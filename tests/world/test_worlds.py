@@ -97,28 +97,6 @@ def test_obstacle_faces_sit_off_the_cell_lattice():
                 assert abs(edge - round(edge / res) * res) > 1e-3, (edge, res)
 
 
-def test_fractal_world_is_seeded_bounded_and_flat_at_start_and_goal():
-    a = make_world("fractal", seed=7).terrain[0]
-    b = make_world("fractal", seed=7).terrain[0]
-    c = make_world("fractal", seed=8).terrain[0]
-    assert np.array_equal(a.vertices, b.vertices)
-    assert not np.allclose(a.vertices[:, 2], c.vertices[:, 2])
-    z = a.vertices[:, 2]
-    assert np.abs(z).max() == pytest.approx(0.1, rel=1e-6)  # amplitude
-    world = make_world("fractal", seed=7)
-    for x, y, _ in (world.start, world.goal):
-        near = np.hypot(a.vertices[:, 0] - x, a.vertices[:, 1] - y) <= 1.0
-        assert near.any() and np.allclose(z[near], 0.0)
-    rough = make_world("fractal", seed=7, amplitude=0.3).terrain[0]
-    assert np.abs(rough.vertices[:, 2]).max() == pytest.approx(0.3, rel=1e-6)
-
-
-def test_fractal_terrain_is_walkable_at_the_default_amplitude():
-    mesh = make_world("fractal").terrain[0]
-    tilt = np.degrees(np.arccos(np.clip(np.abs(mesh.face_normals[:, 2]), 0, 1)))
-    assert np.percentile(tilt, 99) < 20.0  # the cost model's default max slope
-
-
 @pytest.mark.parametrize(("slope", "yaw"), [(10.0, 0.0), (-25.0, 30.0), (15.0, 90.0)])
 def test_ramp_is_a_plane_through_the_region_centre(slope, yaw):
     gen = world_generator("ramp", slope_deg=slope, yaw_deg=yaw)

@@ -8,7 +8,40 @@ from quadnav.config import build
 from quadnav.paths import CONF_DIR
 from quadnav.world.world import World, WorldGenerator
 
-WORLD_NAMES = ("flat", "obstacle", "fractal", "ramp", "step", "mesh")
+WORLD_NAMES = (
+    "flat",
+    "obstacle",
+    "fractal",
+    "ramp",
+    "step",
+    "mesh",
+)
+
+# The gentle fractal terrain of earlier versions (+-0.1 m, median slope ~3 deg), exactly as it
+# was: for tests about something other than terrain difficulty. As world keyword arguments
+# (for world_generator / make_world) and as command-line overrides (for compose).
+GENTLE_FRACTAL: dict[str, object] = {
+    "median_slope_deg": None,
+    "amplitude": 0.1,
+    "wavelength": 2.0,
+    "octaves": 4,
+    "pad_height": 0.0,
+    "flatten_blend": 0.5,
+    "region": [0.0, 0.0, 10.0, 6.0],
+    "start": [1.5, 3.0, 0.0],
+    "goal": [8.5, 3.0, 0.0],
+}
+GENTLE_FRACTAL_OVERRIDES: tuple[str, ...] = (
+    "world.median_slope_deg=null",
+    "world.amplitude=0.1",
+    "world.wavelength=2.0",
+    "world.octaves=4",
+    "world.pad_height=0.0",
+    "world.flatten_blend=0.5",
+    "world.region=[0.0,0.0,10.0,6.0]",
+    "world.start=[1.5,3.0,0.0]",
+    "world.goal=[8.5,3.0,0.0]",
+)
 
 
 def world_generator(name: str, seed: int = 0, **overrides) -> WorldGenerator:
