@@ -50,7 +50,9 @@ _CLOCK_EVERY = 256  # expansions between wall-clock checks (time.perf_counter co
 @dataclass(frozen=True)
 class LatticeMoves:
     """Successors on a regular lattice: from state ``s`` the move ``m`` leads to
-    ``s + offsets[s // group][m]`` and costs ``entry[that state] + move_cost[m]``.
+    ``s + offsets[s // group][m]`` and costs ``entry[that state] + move_cost[m]`` (or
+    ``move_cost[s // group][m]`` when ``move_cost`` has one row per group, e.g. a move's
+    cost that depends on the heading of the yaw plane it starts from).
 
     ``offsets`` has one row per group of ``group`` consecutive ids (e.g. one row per yaw
     plane, so a yaw that wraps around gets its own offsets); ``entry`` is a float array over
@@ -59,7 +61,7 @@ class LatticeMoves:
     """
 
     offsets: Sequence[Sequence[int]]
-    move_cost: Sequence[float]
+    move_cost: Sequence[float] | Sequence[Sequence[float]]
     entry: np.ndarray
     group: int
 
@@ -173,7 +175,11 @@ def _astar_lattice(start, h_start, moves, heuristic, is_goal, n, max_expansions,
     entry = memoryview(np.ascontiguousarray(moves.entry, dtype=np.float64))
     h = memoryview(np.ascontiguousarray(heuristic, dtype=np.float64))
     closed = bytearray(n)
-    rows = [tuple(zip(offs, moves.move_cost, strict=True)) for offs in moves.offsets]
+    costs = moves.move_cost
+    if len(costs) and isinstance(costs[0], Sequence | np.ndarray):  # one row per group
+        rows = [tuple(zip(o, c, strict=True)) for o, c in zip(moves.offsets, costs, strict=True)]
+    else:
+        rows = [tuple(zip(offs, costs, strict=True)) for offs in moves.offsets]
     group = moves.group
     g[start] = 0.0
     heap: list[tuple[float, float, int]] = [(h_start, h_start, start)]

@@ -17,9 +17,20 @@ heuristic: auto          # report = Algorithm 3 only; terrain = max(Algorithm 3,
                          # lattice = exact cost-to-go (3-D Dijkstra); auto = terrain, then lattice if slow
 auto_expansions: 250     # heuristic=auto: expansions with the terrain bound before switching to lattice
 cost_threshold: 0.9      # a foot over a cost above this (normalised, 0..1) is untraversable
-max_height_spread_m: 0.3 # the four feet's heights may differ by at most this (metres; null = off)
+max_height_spread_m: null # the four feet's heights may differ by at most this (metres; null = off: an absolute
+                         # spread refuses a 15 deg ramp, 0.36-0.48 m; the relief rules below are relative)
 body_clearance_m: 0.3    # ground under the torso (centre, halfway to each foot) may rise at most this above
-                         # the feet's mean height (metres; null = off, the report's behaviour)
+                         # the plane of the feet there (metres; null = off, the report's behaviour)
+max_leg_offset_m: 0.15   # reach test at the crawl's torso height: the most stretched limb may be at most this
+                         # far (metres) off its nominal height, given the feet's plane, its twist and
+                         # torso_tilt_deg (robosimian: its 0.30 m range circles shrink to 0.15 there); null = off
+torso_tilt_deg: 15.0     # the crawl's torso follows the feet's plane up to this tilt (degrees, [0, 90)); the
+                         # rest of a steeper plane's tilt is taken up by the limbs in height
+w_side_slope: 2.0        # cost per tan^2 of the feet's plane's roll across the heading (a 20 deg side slope:
+                         # 0.26 per state, ~2.6 m of flat travel per metre); 0 = off
+w_roughness: 1.0         # cost of the reach test's limb offset, per max_leg_offset_m (0..1 per state); 0 = off
+w_crab: 2.0              # crabbing: each move also costs w_g * w_crab * its x-y length * sin^2(direction of travel
+                         # - heading); walking backwards is free (sin^2); sideways costs 3x forwards; 0 = off
 max_expansions: 500000   # expansion budget; then status no_body_path
 time_budget_s: 20.0      # wall-clock budget of one plan (seconds); then no_body_path (load-dependent:
                          # max_expansions is the reproducible limit)

@@ -16,6 +16,15 @@ w_x: 1.0                 # metric weight of x differences (per m^2), for the rep
 w_y: 1.0                 # metric weight of y differences (per m^2)
 w_yaw: 1.0               # metric weight of yaw differences (per rad^2)
 cost_threshold: 0.9      # a foot over a cost above this (normalised, 0..1) is untraversable
-max_height_spread_m: 0.3 # the four feet's heights may differ by at most this (metres; null = off)
+max_height_spread_m: null # the four feet's heights may differ by at most this (metres; null = off: an absolute
+                         # spread refuses a 15 deg ramp, 0.36-0.48 m; the relief rules below are relative)
 body_clearance_m: 0.3    # ground under the torso (centre, halfway to each foot) may rise at most this above
-                         # the feet's mean height (metres; null = off, the report's behaviour)
+                         # the plane of the feet there (metres; null = off, the report's behaviour)
+max_leg_offset_m: 0.15   # reach test at the crawl's torso height: the most stretched limb may be at most this
+                         # far (metres) off its nominal height, given the feet's plane, its twist and
+                         # torso_tilt_deg (robosimian: its 0.30 m range circles shrink to 0.15 there); null = off
+torso_tilt_deg: 15.0     # the crawl's torso follows the feet's plane up to this tilt (degrees, [0, 90)); the
+                         # rest of a steeper plane's tilt is taken up by the limbs in height
+w_side_slope: 2.0        # cost per tan^2 of the feet's plane's roll across the heading (a 20 deg side slope:
+                         # 0.26 per state, ~2.6 m of flat travel per metre); 0 = off
+w_roughness: 1.0         # cost of the reach test's limb offset, per max_leg_offset_m (0..1 per state); 0 = off

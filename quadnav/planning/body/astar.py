@@ -11,7 +11,10 @@
   four base-state feet; ``inf`` when untraversable) and ``|move|`` the move's length in the
   metric ``sqrt(w_x dx^2 + w_y dy^2 + w_yaw dyaw^2)``. The report leaves "step-cost"
   unspecified; a length-proportional one makes straight lines the optimum on flat ground,
-  and makes the heuristic admissible.
+  and makes the heuristic admissible. *(Addition)* a move also costs
+  ``w_g * w_crab * xy length * sin^2(crab angle)``, the angle between its direction and the
+  heading halfway through it: with the foot plane's side slope costed (traversability), a
+  route would otherwise turn the torso to face a slope and walk sideways along it.
 - **Heuristic (Algorithm 3).** ``w_h * sqrt(w_x dx^2 + w_y dy^2 + w_yaw dyaw^2)`` to the
   goal, yaw wrapped to ±pi. With ``w_h <= w_g * step_weight`` it is admissible and
   consistent (the foot costs are >= 0, and the metric obeys the triangle inequality),
@@ -105,6 +108,7 @@ class AStarBodyPlannerConfig(StateCostConfig):
     time_budget_s: float = 20.0  # wall-clock budget, then no_body_path
     heuristic: str = "auto"  # report (Algorithm 3), terrain, lattice or auto: see the docstring
     auto_expansions: int = 250  # heuristic=auto: terrain-bound expansions before the exact bound
+    w_crab: float = 2.0  # cost per metre of x-y move times sin^2(move direction - heading)
     max_lattice_states: int = 20_000_000  # refuse lattices bigger than this (memory)
     lattice_bound_max_states: int = 3_000_000  # the exact bound's graph: ~300 bytes per state
 
@@ -120,6 +124,7 @@ class AStarBodyPlannerConfig(StateCostConfig):
                 "of yaw bins (e.g. 22.5, 30, 45, 90)"
             )
         check_number("w_h", self.w_h, "weight", strict=False)
+        check_number("w_crab", self.w_crab, "weight", strict=False)
         check_number("goal_threshold", self.goal_threshold, "metric units")
         check_number("max_expansions", self.max_expansions, "expansions", minimum=1, strict=False)
         check_number("time_budget_s", self.time_budget_s, "seconds")
@@ -320,6 +325,21 @@ class AStarBodyPlanner(BodyPlanner):
         dyaw2 = cfg.w_yaw * (MOVES[:, 2] * math.radians(cfg.dyaw_deg)) ** 2
         return np.sqrt(dxy2 + dyaw2), np.sqrt(dxy2)
 
+    def _plane_move_costs(self, lat: Lattice) -> np.ndarray:
+        """``(n_yaw, 26)``: what each move costs from each yaw plane, entry cost aside:
+        ``w_g * (step_weight * |move| + w_crab * xy length * sin^2(crab))``, the crab angle
+        being the move's x-y direction against the heading halfway through the move. sin^2
+        is the same a half turn apart: walking backwards is not crabbing, and the cost keeps
+        the half-turn symmetry the folded bound uses."""
+        cfg = self.cfg
+        length, xy = self._move_costs()
+        cost = np.broadcast_to(cfg.step_weight * length, (len(lat.yaws), len(MOVES))).copy()
+        if cfg.w_crab > 0:
+            heading = lat.yaws[:, None] + 0.5 * math.radians(cfg.dyaw_deg) * MOVES[:, 2]
+            direction = np.arctan2(MOVES[:, 1] * cfg.dy, MOVES[:, 0] * cfg.dx)
+            cost += cfg.w_crab * xy * np.sin(direction - heading) ** 2
+        return cfg.w_g * cost
+
     def _successors(self, lat: Lattice, entry: np.ndarray) -> LatticeMoves:
         """The 26 moves as id offsets per yaw plane; ``entry`` is w_g * foot cost by id."""
         n_yaw, ny, nx = lat.shape
@@ -327,7 +347,7 @@ class AStarBodyPlanner(BodyPlanner):
         # id offset of each move from a state in yaw bin k (the yaw wraps, x and y never
         # leave the lattice from a traversable state thanks to the untraversable border)
         offsets = ((k + MOVES[:, 2]) % n_yaw - k) * (ny * nx) + MOVES[:, 1] * nx + MOVES[:, 0]
-        move_cost = self.cfg.w_g * self.cfg.step_weight * self._move_costs()[0]
+        move_cost = self._plane_move_costs(lat)
         return LatticeMoves(offsets.tolist(), move_cost.tolist(), entry, ny * nx)
 
     def _terrain_bound(self, lat: Lattice, foot_cost: np.ndarray, goal: Pose2) -> np.ndarray:
@@ -382,9 +402,17 @@ class AStarBodyPlanner(BodyPlanner):
         folded = Lattice(lat.xs, lat.ys, lat.yaws[:q])
         cheapest = entry.reshape(fold, q, -1).min(axis=0).ravel()
         nearest = err.reshape(fold, q, -1).min(axis=0).ravel()
-        return np.tile(self._lattice_bound(folded, cheapest, nearest), fold)
+        # (the moves' costs too: the crab cost repeats a half turn apart, not a quarter)
+        moves = self._plane_move_costs(lat).reshape(fold, q, -1).min(axis=0)
+        return np.tile(self._lattice_bound(folded, cheapest, nearest, moves), fold)
 
-    def _lattice_bound(self, lat: Lattice, entry: np.ndarray, err: np.ndarray) -> np.ndarray:
+    def _lattice_bound(
+        self,
+        lat: Lattice,
+        entry: np.ndarray,
+        err: np.ndarray,
+        plane_moves: np.ndarray | None = None,
+    ) -> np.ndarray:
         """The exact cost-to-go of every lattice state (flat by id), as A* counts it: the
         cheapest path to a goal state ``q`` plus ``err[q]`` (the heuristic A* ends on, when
         w_h = 1). One Dijkstra (scipy, C) over the reversed lattice graph from a source
@@ -393,6 +421,8 @@ class AStarBodyPlanner(BodyPlanner):
         The graph is built straight in CSR form: row ``v`` holds the 26 predecessors ``u`` of
         a traversable state ``v`` (``u`` + move = ``v``), each edge costing what entering
         ``v`` by that move costs, so the rows are one (traversable states, 26) array.
+        ``plane_moves`` ``(n_yaw, 26)``: the moves' costs from each yaw plane (default
+        ``_plane_move_costs``).
         """
         from scipy.sparse import csr_matrix
         from scipy.sparse.csgraph import dijkstra
@@ -401,7 +431,10 @@ class AStarBodyPlanner(BodyPlanner):
         plane, n = ny * nx, lat.size
         k = np.arange(n_yaw)[:, None]
         back = ((k - MOVES[:, 2]) % n_yaw - k) * plane - MOVES[:, 1] * nx - MOVES[:, 0]
-        move_cost = self.cfg.w_g * self.cfg.step_weight * self._move_costs()[0]
+        if plane_moves is None:
+            plane_moves = self._plane_move_costs(lat)
+        # the edge into v (plane kk) by move m starts in plane (kk - dk_m): its cost row
+        into = plane_moves[(k - MOVES[:, 2]) % n_yaw, np.arange(len(MOVES))]  # (n_yaw, 26)
         index = np.int32 if (n + 1) * len(MOVES) < 2**31 else np.int64
         v = np.flatnonzero(np.isfinite(entry)).astype(index)
         goals = np.flatnonzero(err < self.cfg.goal_threshold).astype(index)
@@ -415,13 +448,13 @@ class AStarBodyPlanner(BodyPlanner):
             a, b = lo[kk] * n_moves, lo[kk + 1] * n_moves
             vk = v[lo[kk] : lo[kk + 1], None]
             np.add(vk, back[kk].astype(index), out=cols[a:b].reshape(-1, n_moves))
-            np.add(entry[vk], move_cost, out=w[a:b].reshape(-1, n_moves))
+            np.add(entry[vk], into[kk], out=w[a:b].reshape(-1, n_moves))
         cols[m * n_moves :] = goals
         w[m * n_moves :] = err[goals]
         # a tiny floor keeps zero-cost edges (scipy drops explicit zeros); undone below.
         # Moves all cost > 0 unless step_weight or w_g is 0: then only the goal edges need it
         floor = 1e-12
-        tail = w[m * n_moves if move_cost.min() > floor else 0 :]
+        tail = w[m * n_moves if into.min() > floor else 0 :]
         np.maximum(tail, floor, out=tail)
         counts = np.zeros(n + 1, dtype=index)
         counts[v] = n_moves

@@ -2,19 +2,39 @@
 
 A torso state (x, y, yaw) puts the four feet at the robot's base state rotated by yaw and
 shifted to (x, y). Its foot cost is the sum of the foothold cost map (bilinear) at those
-four points; the planners' step cost is ``w_g * (foot cost + step_weight * move length)``.
+four points, plus the relief terms below; the planners' step cost is
+``w_g * (foot cost + step_weight * move length)``.
 
-A state is untraversable (foot cost ``inf``) when
+**Relief, relative to the feet's own plane** (an addition). The cost map only sees slope,
+so the flat top of a 0.8 m box costs 0 and the report's test would let one foot stand on it
+while the others stay on the ground. The feet's heights (nearest height cell: no height
+borrowed across a box edge) are fitted with a least-squares plane in the torso frame,
+``z = a + g_x u + g_y v`` (u along the heading, v to the left). For a fixed base state the
+fit is a fixed linear map of the four heights, so it costs a few array operations per
+lattice. Then:
 
-1. a foot is outside the map or over an unknown (NaN) cost cell (the report),
-2. a foot's cost is above ``cost_threshold`` (the report),
-3. *(addition)* the four feet's heights (nearest height cell) spread more than
-   ``max_height_spread_m``: the cost map only sees slope, so the flat top of a 0.8 m box
-   costs 0 and the report's test would let one foot stand on it while the others stay on
-   the ground; a leg reaches only so far up or down;
-4. *(addition, optional)* the ground under the torso (centre and the midpoints towards
-   each foot) rises more than ``body_clearance_m`` above the feet's mean height: a box
-   narrow enough to fit between the feet would otherwise pass under the torso.
+- the **side slope** ``g_y`` (the tangent of the roll across the heading) costs
+  ``w_side_slope * g_y^2``: a route across a steep side slope stretches the downhill limbs;
+  climbing straight up the same slope costs nothing extra;
+- the **reach test at the crawl's torso height**: the crawl tilts the torso with the foot
+  plane up to ``torso_tilt_deg`` and picks its height from the feet (the middle of the band
+  every limb reaches), so each limb is off its nominal height by its foot's distance from
+  the plane (the plane's twist) plus the tilt the torso does not follow. Half the range of
+  those offsets, ``need``, is what the most stretched limb must take up. A state is
+  untraversable when ``need > max_leg_offset_m`` (robosimian: its 0.30 m range circles,
+  shrunk by the vertical offset, leave 0.15 m for the torso shift there), and otherwise
+  pays ``w_roughness * need / max_leg_offset_m``. A plane alone (a 15 degree ramp, at any
+  yaw) needs nothing; one foot on a 0.8 m box needs ~0.3 m; a 0.3 m step under the front
+  feet is a 13 degree plane.
+- *(optional)* the ground under the torso (centre and the midpoints towards each foot) may
+  rise at most ``body_clearance_m`` above the foot plane there: a box narrow enough to fit
+  between the feet would otherwise pass under the torso.
+- *(optional, the old absolute rule)* the four heights may spread at most
+  ``max_height_spread_m``; off by default: it refuses a 15 degree ramp (0.36-0.48 m).
+
+A state is untraversable (foot cost ``inf``) when a foot is outside the map or over an
+unknown (NaN) cost cell, a foot's cost is above ``cost_threshold`` (both the report), or a
+relief rule above refuses it.
 
 ``cost`` is the vectorised form (any array shapes, one ``value_at`` call for all feet),
 ``cost_one`` the scalar form for per-state callbacks (OMPL's validity checker), 10x faster
@@ -23,6 +43,7 @@ than a numpy call on one state and equal to ``cost`` to rounding.
 
 from __future__ import annotations
 
+import functools
 import math
 import time
 from dataclasses import dataclass
@@ -61,8 +82,12 @@ class StateCostConfig:
     w_y: float = 1.0
     w_yaw: float = 1.0
     cost_threshold: float = 0.9  # a foot over a cost above this is untraversable
-    max_height_spread_m: float | None = 0.3  # feet's height range limit (None: off)
-    body_clearance_m: float | None = 0.3  # ground rise under the torso limit (None: off)
+    max_height_spread_m: float | None = None  # feet's absolute height range limit (None: off)
+    body_clearance_m: float | None = 0.3  # ground rise above the foot plane limit (None: off)
+    max_leg_offset_m: float | None = 0.15  # reach test: a limb's vertical offset limit (None: off)
+    torso_tilt_deg: float = 15.0  # the crawl's torso follows the foot plane up to this tilt
+    w_side_slope: float = 2.0  # cost per tan^2 of the foot plane's roll across the heading
+    w_roughness: float = 1.0  # cost of the reach test's need, per max_leg_offset_m
 
     def __post_init__(self) -> None:
         check_number("w_g", self.w_g, "weight", strict=False)
@@ -74,6 +99,18 @@ class StateCostConfig:
             check_number("max_height_spread_m", self.max_height_spread_m, "metres")
         if self.body_clearance_m is not None:
             check_number("body_clearance_m", self.body_clearance_m, "metres")
+        if self.max_leg_offset_m is not None:
+            check_number("max_leg_offset_m", self.max_leg_offset_m, "metres")
+        tilt = check_number("torso_tilt_deg", self.torso_tilt_deg, "degrees", strict=False)
+        if not tilt < 90.0:
+            raise ConfigError(f"planner.body.torso_tilt_deg={tilt}: must be < 90 (degrees)")
+        check_number("w_side_slope", self.w_side_slope, "weight", strict=False)
+        check_number("w_roughness", self.w_roughness, "weight", strict=False)
+        if self.w_roughness > 0 and self.max_leg_offset_m is None:
+            raise ConfigError(
+                f"planner.body.w_roughness={self.w_roughness} needs max_leg_offset_m (it is "
+                "the roughness's unit); set w_roughness=0 or give max_leg_offset_m"
+            )
 
     @property
     def metric(self) -> tuple[float, float, float]:
@@ -81,15 +118,33 @@ class StateCostConfig:
 
     def traversability(self, maps: TerrainMaps, base_state: np.ndarray) -> Traversability:
         return Traversability(
-            maps, base_state, self.cost_threshold, self.max_height_spread_m, self.body_clearance_m
+            maps,
+            base_state,
+            self.cost_threshold,
+            self.max_height_spread_m,
+            self.body_clearance_m,
+            max_leg_offset_m=self.max_leg_offset_m,
+            torso_tilt_deg=self.torso_tilt_deg,
+            w_side_slope=self.w_side_slope,
+            w_roughness=self.w_roughness,
         )
 
 
 def _combine(op, arrays: list[np.ndarray]) -> np.ndarray:
     """``op`` (a binary ufunc) folded over the arrays into a new array."""
     out = op(arrays[0], arrays[1])
+    if np.ndim(out) == 0:  # scalars: no buffer to fold into
+        return functools.reduce(op, arrays)
     for a in arrays[2:]:
         op(out, a, out=out)
+    return out
+
+
+def _dot(weights: list[float], arrays: list) -> np.ndarray:
+    """``sum(w * a)`` over the weights and arrays (a new array; the arrays are unchanged)."""
+    out = weights[0] * arrays[0]
+    for w, a in zip(weights[1:], arrays[1:], strict=True):
+        out = out + w * a
     return out
 
 
@@ -106,8 +161,12 @@ class Traversability:
         maps: TerrainMaps,
         base_state: np.ndarray,
         cost_threshold: float = 0.9,
-        max_height_spread_m: float | None = 0.3,
+        max_height_spread_m: float | None = None,
         body_clearance_m: float | None = None,
+        max_leg_offset_m: float | None = None,
+        torso_tilt_deg: float = 15.0,
+        w_side_slope: float = 0.0,
+        w_roughness: float = 0.0,
     ) -> None:
         base = np.asarray(base_state, dtype=np.float64)
         if base.shape != (4, 2) or not np.all(np.isfinite(base)):
@@ -118,13 +177,63 @@ class Traversability:
         self.cost_threshold = float(cost_threshold)
         self.max_spread = None if max_height_spread_m is None else float(max_height_spread_m)
         self.clearance = None if body_clearance_m is None else float(body_clearance_m)
+        self.max_offset = None if max_leg_offset_m is None else float(max_leg_offset_m)
+        self.tan_tilt = math.tan(math.radians(float(torso_tilt_deg)))
+        self.w_side = float(w_side_slope)
+        self.w_rough = float(w_roughness) if self.max_offset is not None else 0.0
         # ground points under the torso: its centre and halfway towards each foot
         self.body_pts = np.vstack([np.zeros((1, 2)), 0.5 * base])
+        # the least-squares plane z = a + g_x u + g_y v of the four foot heights is a fixed
+        # linear map of them (the feet always sit at the base state in the torso frame)
+        design = np.column_stack([np.ones(4), base])
+        fit = np.linalg.pinv(design)  # (3, 4): a, g_x, g_y
+        self._fit = fit.tolist()
+        # the plane's height under each torso point, as weights of the four foot heights
+        self._under = (np.column_stack([np.ones(len(self.body_pts)), self.body_pts]) @ fit).tolist()
+        self._relief_on = (
+            self.max_offset is not None or self.w_side > 0 or self.clearance is not None
+        )
         self._lists: tuple[list[float], list[float]] | None = None  # see _scalar_lists
         self._cost_frame = self._frame(self.cost_map)
         self._height_frame = self._frame(self.height_map)
         self._base_list = self.base.tolist()
         self._body_list = self.body_pts.tolist()
+
+    @property
+    def needs_height(self) -> bool:
+        return self._relief_on or self.max_spread is not None
+
+    def _relief(self, z: list, body_z: list | None = None) -> tuple[np.ndarray, np.ndarray]:
+        """(untraversable, extra cost) of states whose four foot heights are the arrays
+        ``z`` (limb order; NaN: untraversable) and, with ``body_clearance_m``, whose ground
+        under the torso points is ``body_z`` (see the module docstring)."""
+        gx = _dot(self._fit[1], z)
+        gy = _dot(self._fit[2], z)
+        bad = np.zeros(np.shape(z[0]), dtype=bool)
+        extra = np.zeros(np.shape(z[0]))
+        if self.max_spread is not None:
+            spread = _combine(np.maximum, z) - _combine(np.minimum, z)
+            bad |= ~(spread <= self.max_spread)
+        if self.max_offset is not None:
+            # the torso follows the plane up to the crawl's tilt; the rest of the tilt, and
+            # the plane's twist, is what the limbs take up in height (mid-band torso)
+            tilt = np.sqrt(gx * gx + gy * gy)
+            with np.errstate(divide="ignore", invalid="ignore"):
+                follow = np.minimum(1.0, self.tan_tilt / tilt)  # tilt 0: 1 (inf -> 1)
+            ux, uy = follow * gx, follow * gy
+            dz = [zi - ux * bx - uy * by for zi, (bx, by) in zip(z, self._base_list, strict=True)]
+            need = 0.5 * (_combine(np.maximum, dz) - _combine(np.minimum, dz))
+            bad |= ~(need <= self.max_offset)  # NaN compares False
+            if self.w_rough > 0:
+                extra += (self.w_rough / self.max_offset) * need
+        if self.w_side > 0:
+            extra += self.w_side * (gy * gy)
+        if self.clearance is not None and body_z is not None:
+            rise = _combine(
+                np.maximum, [hb - _dot(w, z) for hb, w in zip(body_z, self._under, strict=True)]
+            )
+            bad |= ~(rise <= self.clearance)
+        return bad, extra
 
     # ---- vectorised -----------------------------------------------------------------------
     def feet(self, x, y, yaw) -> tuple[np.ndarray, np.ndarray]:
@@ -145,27 +254,33 @@ class Traversability:
         return np.where(hm.contains(px, py), hm.data[iy, ix], np.nan)
 
     def cost(self, x, y, yaw) -> np.ndarray:
-        """Foot cost (the cost map summed at the four feet) per state; ``inf``: untraversable."""
+        """Foot cost (the cost map summed at the four feet, plus the relief terms) per state;
+        ``inf``: untraversable."""
         fx, fy = self.feet(x, y, yaw)
         foot_cost = self.cost_map.value_at(fx, fy, outside=np.nan)
         bad = ~np.all(foot_cost <= self.cost_threshold, axis=-1)  # NaN compares False
-        if self.max_spread is not None or self.clearance is not None:
+        total = foot_cost.sum(axis=-1)
+        if self.needs_height:
             hz = self._heights(fx, fy)
-            if self.max_spread is not None:
-                bad |= ~(np.max(hz, axis=-1) - np.min(hz, axis=-1) <= self.max_spread)
+            body_z = None
             if self.clearance is not None:
                 bx, by = self._rotate(self.body_pts, x, y, yaw)
-                rise = np.max(self._heights(bx, by), axis=-1) - np.mean(hz, axis=-1)
-                bad |= ~(rise <= self.clearance)
-        return np.where(bad, np.inf, foot_cost.sum(axis=-1))
+                zb = self._heights(bx, by)
+                body_z = [zb[..., p] for p in range(zb.shape[-1])]
+            rb, extra = self._relief([hz[..., i] for i in range(4)], body_z)
+            bad |= rb
+            total = total + extra
+        return np.where(bad, np.inf, total)
 
     def yaw_symmetry(self, n_yaw: int) -> int:
         """The largest ``s`` of 4 and 2 that divides ``n_yaw`` such that turning the four
         feet by ``360 / s`` degrees lands each on a foot: every rule here then gives the
         state ``(x, y, yaw)`` and ``(x, y, yaw + 360 / s)`` the same cost (the feet are the
         same points, and the torso points are the centre and halfway to the feet). 1 when
-        the footprint has no such symmetry."""
-        for s in (4, 2):
+        the footprint has no such symmetry. The side-slope cost (the plane's roll across the
+        heading) is the same a half turn apart but not a quarter turn apart, so with it on
+        only 2 qualifies."""
+        for s in (4, 2) if self.w_side == 0 else (2,):
             if n_yaw % s:
                 continue
             a = 2 * math.pi / s
@@ -239,8 +354,7 @@ class Traversability:
         everything outside them is set to ``inf`` once."""
         reach = float(np.abs(self.base).max()) * math.sqrt(2.0)
         cost = LatticeSampler(self.cost_map, xs, ys, reach)
-        need_z = self.max_spread is not None or self.clearance is not None
-        height = LatticeSampler(self.height_map, xs, ys, reach) if need_z else None
+        height = LatticeSampler(self.height_map, xs, ys, reach) if self.needs_height else None
         feet_x, feet_y = self._offsets(self.base, yaws)  # (K, 4)
         runs = [cost.inside(feet_x, feet_y)]  # (K, 4 feet, 4)
         if height is not None:
@@ -263,15 +377,13 @@ class Traversability:
             bad = ~(worst <= self.cost_threshold)  # NaN compares False
             if height is not None:
                 z = [height.nearest(ox, oy, masked=False) for ox, oy in feet]
-                if self.max_spread is not None:
-                    lo, hi = _combine(np.minimum, z), _combine(np.maximum, z)
-                    bad |= ~(hi - lo <= self.max_spread)
+                body_z = None
                 if self.clearance is not None:
                     body = zip(body_x[k].tolist(), body_y[k].tolist(), strict=True)
-                    top = _combine(
-                        np.maximum, [height.nearest(ox, oy, masked=False) for ox, oy in body]
-                    )
-                    bad |= ~(top - 0.25 * _combine(np.add, z) <= self.clearance)
+                    body_z = [height.nearest(ox, oy, masked=False) for ox, oy in body]
+                rb, extra = self._relief(z, body_z)
+                bad |= rb
+                total += extra
             total[bad] = np.inf
             out[k] = nan_outside(total, (j0[k], j1[k], i0[k], i1[k]), np.inf)
         return out
@@ -294,15 +406,18 @@ class Traversability:
         fx, fy = self._points(self.base, xs, ys, yaws)
         v = self._bilinear_grid(fx, fy).reshape(k, f, ny, nx)
         bad = ~np.all(v <= self.cost_threshold, axis=1)  # NaN compares False
-        if self.max_spread is not None or self.clearance is not None:
+        total = v.sum(axis=1)
+        if self.needs_height:
             z = self._height_grid(fx, fy).reshape(k, f, ny, nx)
-            if self.max_spread is not None:
-                bad |= ~(z.max(axis=1) - z.min(axis=1) <= self.max_spread)
+            body_z = None
             if self.clearance is not None:
                 bx, by = self._points(self.body_pts, xs, ys, yaws)
                 zb = self._height_grid(bx, by).reshape(k, len(self.body_pts), ny, nx)
-                bad |= ~(zb.max(axis=1) - z.mean(axis=1) <= self.clearance)
-        return np.where(bad, np.inf, v.sum(axis=1))
+                body_z = [zb[:, p] for p in range(len(self.body_pts))]
+            rb, extra = self._relief([z[:, i] for i in range(f)], body_z)
+            bad |= rb
+            total += extra
+        return np.where(bad, np.inf, total)
 
     def _axis(self, grid, v: np.ndarray, axis: int) -> tuple[np.ndarray, np.ndarray]:
         """Per-axis (fractional index clipped as in value_at, inside-the-map mask)."""
@@ -379,13 +494,28 @@ class Traversability:
                 return math.inf
             total += v
             zs.append(self._height_one(px, py))
+        if not (self._relief_on or self.max_spread is not None):
+            return total
         if self.max_spread is not None and not max(zs) - min(zs) <= self.max_spread:
             return math.inf
+        fit = self._fit
+        gx = sum(w * z for w, z in zip(fit[1], zs, strict=True))
+        gy = sum(w * z for w, z in zip(fit[2], zs, strict=True))
+        if self.max_offset is not None:
+            tilt = math.sqrt(gx * gx + gy * gy)
+            follow = min(1.0, self.tan_tilt / tilt) if tilt > 0 else 1.0
+            ux, uy = follow * gx, follow * gy
+            dz = [z - ux * bx - uy * by for z, (bx, by) in zip(zs, self._base_list, strict=True)]
+            need = 0.5 * (max(dz) - min(dz))
+            if not need <= self.max_offset:  # NaN compares False
+                return math.inf
+            total += (self.w_rough / self.max_offset) * need
+        total += self.w_side * gy * gy
         if self.clearance is not None:
-            mean_z = sum(zs) / 4.0
-            for bx, by in self._body_list:
+            for (bx, by), w in zip(self._body_list, self._under, strict=True):
                 z = self._height_one(x + c * bx - s * by, y + s * bx + c * by)
-                if not z - mean_z <= self.clearance:
+                plane = sum(wi * zi for wi, zi in zip(w, zs, strict=True))
+                if not z - plane <= self.clearance:
                     return math.inf
         return total
 
@@ -430,13 +560,36 @@ class Traversability:
             worst = float(np.max(foot_cost))
             return f"a foot's cost {worst:.3g} exceeds cost_threshold={self.cost_threshold}"
         hz = self._heights(fx, fy)
+        if np.any(np.isnan(hz)):
+            return "a foot is over unknown height"
         spread = float(np.max(hz) - np.min(hz))
         if self.max_spread is not None and not spread <= self.max_spread:
             return (
                 f"the feet's heights spread {spread:.3g} m > max_height_spread_m={self.max_spread}"
             )
+        if self.max_offset is not None:
+            zs = hz.tolist()
+            gx = sum(w * z for w, z in zip(self._fit[1], zs, strict=True))
+            gy = sum(w * z for w, z in zip(self._fit[2], zs, strict=True))
+            tilt = math.sqrt(gx * gx + gy * gy)
+            follow = min(1.0, self.tan_tilt / tilt) if tilt > 0 else 1.0
+            dz = [
+                z - follow * (gx * bx + gy * by)
+                for z, (bx, by) in zip(zs, self._base_list, strict=True)
+            ]
+            need = 0.5 * (max(dz) - min(dz))
+            if not need <= self.max_offset:
+                return (
+                    f"a limb would be {need:.3g} m off its nominal height at the crawl's torso "
+                    f"height (the feet's plane tilts {math.degrees(math.atan(tilt)):.1f} deg, "
+                    f"the torso follows up to {math.degrees(math.atan(self.tan_tilt)):.1f}) "
+                    f"> max_leg_offset_m={self.max_offset}"
+                )
         if self.clearance is not None:
-            return f"the ground under the torso rises more than body_clearance_m={self.clearance}"
+            return (
+                f"the ground under the torso rises more than body_clearance_m={self.clearance} "
+                "above the feet's plane"
+            )
         return "traversable"
 
     def check_endpoints(self, start: tuple, goal: tuple, t0: float) -> np.ndarray:

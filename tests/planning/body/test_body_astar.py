@@ -165,7 +165,7 @@ def test_folded_bound_is_a_consistent_lower_bound_exact_at_the_start(obstacle_ma
     u = np.flatnonzero(ok)
     for kk, offs in enumerate(moves.offsets):
         uk = u[(u >= kk * moves.group) & (u < (kk + 1) * moves.group)]
-        for d, m in zip(offs, moves.move_cost, strict=True):
+        for d, m in zip(offs, moves.move_cost[kk], strict=True):
             v = uk + d
             step = moves.entry[v] + m
             assert np.all(folded[uk] <= step + folded[v] + 1e-6)

@@ -44,16 +44,18 @@ def test_untraversable_states():
     assert math.isinf(Traversability(high, BASE, cost_threshold=0.9).cost_one(2.0, 3.0, 0.0))
 
 
+# every height rule on at once (the relief rules of the defaults and the old spread rule)
+RELIEF = dict(max_height_spread_m=0.5, max_leg_offset_m=0.15, w_side_slope=2.0, w_roughness=1.0)
+
+
 def test_three_forms_agree():
     rng = np.random.default_rng(1)
     x, y = field()
-    h = np.where(rng.random(x.shape) < 0.02, 0.8, 0.0)
+    h = np.where(rng.random(x.shape) < 0.02, 0.8, 0.0) + 0.2 * np.sin(1.3 * x) * np.cos(0.7 * y)
     c = rng.random(x.shape)
     c[rng.random(x.shape) < 0.01] = np.nan
     maps = make_maps(h, c, (0.0, 0.0, 10.0, 6.0), 0.05)
-    trav = Traversability(
-        maps, BASE, cost_threshold=0.95, max_height_spread_m=0.3, body_clearance_m=0.3
-    )
+    trav = Traversability(maps, BASE, cost_threshold=0.95, body_clearance_m=0.3, **RELIEF)
     xs, ys = np.linspace(-0.5, 10.5, 23), np.linspace(-0.2, 6.2, 17)
     yaws = np.linspace(-3.0, 3.0, 5)
     grid = trav.cost_grid(xs, ys, yaws)
@@ -74,14 +76,12 @@ def test_strided_cost_grid_equals_cost(offset):
     whether the footprint is symmetric (half the yaws computed) or not."""
     rng = np.random.default_rng(2)
     x, y = field()
-    h = np.where(rng.random(x.shape) < 0.02, 0.8, 0.0)
+    h = np.where(rng.random(x.shape) < 0.02, 0.8, 0.0) + 0.2 * np.sin(1.3 * x) * np.cos(0.7 * y)
     c = rng.random(x.shape)
     c[rng.random(x.shape) < 0.01] = np.nan
     maps = make_maps(h, c, (0.0, 0.0, 10.0, 6.0), 0.05)
     base = BASE + [offset, 0.0]
-    trav = Traversability(
-        maps, base, cost_threshold=0.95, max_height_spread_m=0.3, body_clearance_m=0.3
-    )
+    trav = Traversability(maps, base, cost_threshold=0.95, body_clearance_m=0.3, **RELIEF)
     assert trav.yaw_symmetry(16) == (2 if offset == 0.0 else 1)
     xs, ys = -0.2 + 0.013 + 0.1 * np.arange(105), -0.2 + 0.031 + 0.1 * np.arange(65)
     yaws = np.radians(22.5) * np.arange(16) + 0.1
@@ -133,3 +133,60 @@ def test_path_cost_counts_entered_states_and_move_lengths():
 def test_bad_parameters_name_the_key(key, value):
     with pytest.raises(ConfigError, match=f"planner.body.{key}="):
         AStarBodyPlanner(**{key: value})
+
+
+def ramp_maps(slope_deg: float, rise_yaw_deg: float, region=(0.0, 0.0, 5.0, 4.0)):
+    """A plane rising at ``slope_deg`` towards ``rise_yaw_deg``, with the report's cost model."""
+    from quadnav.maps.report_cost import ReportCostModel
+    from quadnav.maps.terrain import terrain_maps
+
+    x, y = field(region, 0.02)
+    a = math.radians(rise_yaw_deg)
+    h = math.tan(math.radians(slope_deg)) * (x * math.cos(a) + y * math.sin(a))
+    height = make_maps(h, np.zeros_like(x), region, 0.02).height
+    return terrain_maps(height, ReportCostModel())
+
+
+@pytest.mark.parametrize("rise_deg", [0.0, 30.0, 90.0])
+@pytest.mark.parametrize("start_yaw_deg", [0.0, 30.0])
+def test_a_15_degree_ramp_start_is_accepted_at_any_yaw(rise_deg, start_yaw_deg):
+    """The feet of a start on a 15 degree ramp spread 0.33-0.48 m: the old absolute rule
+    (max_height_spread_m=0.3) refused it; the feet's plane is only tilted, so the relative
+    rules accept it, the torso follows the tilt and no limb is off its nominal height."""
+    maps = ramp_maps(15.0, rise_deg)
+    start, goal = (1.2, 2.0, math.radians(start_yaw_deg)), (3.8, 2.0, 0.0)
+    old = Traversability(maps, BASE, max_height_spread_m=0.3)
+    assert math.isinf(old.cost_one(*start))
+    planner = AStarBodyPlanner()  # the defaults: conf/planner/body/astar.yaml
+    trav = planner.cfg.traversability(maps, BASE)
+    assert math.isfinite(trav.cost_one(*start)) and math.isfinite(trav.cost_one(*goal))
+    path = planner.plan(maps, (0.0, 0.0, 5.0, 4.0), BASE, start, goal)
+    np.testing.assert_allclose(path.poses[0], start, atol=1e-9)
+    np.testing.assert_allclose(path.poses[-1], goal, atol=1e-9)
+
+
+def test_the_side_slope_costs_and_the_climb_does_not():
+    """On a plane rising along +y, heading across it (yaw 0) pays w_side_slope * tan^2(15);
+    heading up it (yaw 90) pays nothing: the plane's roll across the heading is 0."""
+    maps = ramp_maps(15.0, 90.0)
+    trav = Traversability(maps, BASE, max_leg_offset_m=0.15, w_side_slope=2.0)
+    across = trav.cost_one(2.5, 2.01, 0.0)  # (feet on cell centres: exact heights)
+    up = trav.cost_one(2.5, 2.01, math.pi / 2)
+    assert across == pytest.approx(2.0 * math.tan(math.radians(15.0)) ** 2, rel=1e-6)
+    assert up == pytest.approx(0.0, abs=1e-3)
+
+
+def test_the_reach_test_refuses_feet_on_a_tall_box_and_accepts_a_step():
+    """One foot on a 0.8 m box twists the feet's plane by 0.2 m; the front feet on it tilt
+    it 31 degrees, 16 more than the torso follows: a limb would be > 0.15 m off its nominal
+    height. Two feet on a 0.3 m step tilt it 12.6 degrees: the torso follows, no offset."""
+    maps = box_world([(5.0, 3.0, 0.3, 0.3)])
+    trav = Traversability(maps, BASE, max_leg_offset_m=0.15)
+    assert trav.cost_one(2.0, 3.0, 0.0) == 0.0
+    assert math.isinf(trav.cost_one(5.0 - 0.67, 3.0 - 0.61, 0.0))  # one foot on the box
+    wide = box_world([(6.0, 3.0, 0.5, 1.5)])  # x 5.5..6.5: the front feet on it
+    assert math.isinf(Traversability(wide, BASE, max_leg_offset_m=0.15).cost_one(5.0, 3.0, 0.0))
+    x, y = field()
+    step = make_maps(np.where(x > 5.3, 0.3, 0.0), np.zeros_like(x), (0.0, 0.0, 10.0, 6.0), 0.05)
+    assert Traversability(step, BASE, max_leg_offset_m=0.15).cost_one(5.0, 3.0, 0.0) == 0.0
+    assert "off its nominal height" in trav.why_untraversable(5.0 - 0.67, 3.0 - 0.61, 0.0)

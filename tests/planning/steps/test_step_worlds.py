@@ -130,7 +130,7 @@ def test_pipeline_writes_the_step_metrics(tmp_path):
     from quadnav import pipeline
 
     row = pipeline.run(cfg, tmp_path / "run")
-    assert row["status"] == "ok", row["message"]
+    assert row["status"] == "stopped", row["message"]  # (stop_after: planned, not walked)
     assert (
         row["n_steps"] > 0 and row["step_expansions"] >= row["n_steps"] and row["step_search_s"] > 0
     )
