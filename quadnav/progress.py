@@ -23,6 +23,7 @@ import json
 import logging
 import math
 import sys
+import time
 from pathlib import Path
 from typing import Any
 
@@ -110,7 +111,8 @@ class SweepProgress(Callback):
             list(config.hydra.overrides.task), {str(k): str(v) for k, v in params.items()}
         )
         sweep_dir.mkdir(parents=True, exist_ok=True)
-        (sweep_dir / STATE_FILE).write_text(json.dumps({"total": total}))
+        state = {"total": total, "started": time.time(), "argv": sys.argv[1:]}
+        (sweep_dir / STATE_FILE).write_text(json.dumps(state))
         done, failed = sweep_status(sweep_dir)
         already = f", {done} already complete (they skip themselves)" if done else ""
         self._print(f"[sweep] {sweep_dir}: {total if total is not None else '?'} jobs{already}")
@@ -148,11 +150,16 @@ class SweepReport(Callback):
     """Runs ``quadnav-report`` on the sweep directory when a multirun ends ("then the table")."""
 
     def __init__(
-        self, by: list[str] | None = None, with_report: bool = False, plots: bool = False
+        self,
+        by: list[str] | None = None,
+        with_report: bool = False,
+        plots: bool = False,
+        suite: bool = False,
     ) -> None:
         self.by = list(by or [])
         self.with_report = with_report
         self.plots = plots
+        self.suite = suite
 
     def on_multirun_end(self, config: DictConfig, **kwargs: Any) -> None:
         from quadnav.io.tables import main as report
@@ -161,6 +168,7 @@ class SweepReport(Callback):
         if self.by:
             argv += ["--by", *self.by]
         argv += ["--with-report"] * self.with_report + ["--plots"] * self.plots
+        argv += ["--suite"] * self.suite
         try:
             report(argv)
         except Exception as exc:  # the sweep's results are on disk; the table can be made again

@@ -43,7 +43,7 @@ def test_maps_run_writes_the_run_directory(tmp_path):
         assert (out / "maps" / f"{name}.pkl").is_file()
     assert (out / "figures" / "cost_map.png").is_file() and (out / "trace.mcap").is_file()
     row = json.loads((out / "result.json").read_text())
-    assert row["status"] == "ok" and row["complete"] and row["world"] == "step"
+    assert row["status"] == "stopped" and row["success"] is None and row["complete"] and row["world"] == "step"
     assert row["map_build_s"] > 0 and row["hl_search_s"] is None  # later stages not run
 
 

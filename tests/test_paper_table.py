@@ -37,7 +37,7 @@ def test_committed_table_matches_a_fresh_run(cfg_factory, tmp_path: Path, world:
     committed = _rows()[world]
     assert committed["status"] == "ok"
     row = run(cfg_factory("experiment=paper", f"world={world}", "stop_after=steps"), tmp_path)
-    assert row["status"] == "ok", row["message"]
+    assert row["status"] == "stopped", row["message"]
     assert row["hl_expansions"] == int(committed["hl_expansions"])
     assert row["step_expansions"] == int(committed["step_expansions"])
     assert row["n_steps"] == int(committed["n_steps"])

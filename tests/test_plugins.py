@@ -198,7 +198,7 @@ def test_plugins_selected_both_ways_run_and_appear_in_the_report(tmp_path, capsy
         for r in map(json.loads, map(Path.read_text, sweep.glob("*/result.json")))
     }
     assert set(rows) == {"astar", "weighted_astar"}
-    assert all(r["status"] == "ok" and r["complete"] for r in rows.values())
+    assert all(r["status"] == "stopped" and r["complete"] for r in rows.values())
     assert all(r["costmap"] == "obstacle_penalty" for r in rows.values())
     assert rows["weighted_astar"]["hl_expansions"] < rows["astar"]["hl_expansions"] / 2
 
@@ -212,7 +212,7 @@ def test_plugins_selected_both_ways_run_and_appear_in_the_report(tmp_path, capsy
     )  # fmt: skip
     assert proc.returncode == 0, proc.stderr[-3000:]
     row = json.loads((run / "result.json").read_text())
-    assert row["status"] == "ok" and row["complete"]
+    assert row["status"] == "stopped" and row["complete"]
     # the row names the option file the target replaced; the overrides and the saved
     # config name the plugin
     assert "planner.body._target_=quadnav_plugins.WeightedAStarBodyPlanner" in row["overrides"]

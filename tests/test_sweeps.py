@@ -56,7 +56,7 @@ def test_restarted_sweep_skips_completed_jobs(tmp_path):
     first = quadnav(*cmd)
     assert first.returncode == 0, first.stderr[-3000:]
     rows = results(sweep)
-    assert len(rows) == 4 and all(r["complete"] and r["status"] == "ok" for r in rows.values())
+    assert len(rows) == 4 and all(r["complete"] and r["status"] == "stopped" for r in rows.values())
     assert "4/4 jobs done, 0 failed" in first.stderr
 
     # interrupt two jobs after the fact: one never wrote its result, one wrote an incomplete one
@@ -95,7 +95,7 @@ def test_submitit_local_runs_a_two_job_sweep(tmp_path):
     assert proc.returncode == 0, proc.stderr[-3000:]
     rows = results(sweep)
     assert sorted(r["world"] for r in rows.values()) == ["ramp", "step"]
-    assert all(r["status"] == "ok" and r["complete"] for r in rows.values())
+    assert all(r["status"] == "stopped" and r["complete"] for r in rows.values())
     assert any(sweep.glob(".submitit/*"))  # the jobs went through submitit
 
 
@@ -160,3 +160,23 @@ def test_random_trials_draw_poses_from_the_seed():
     assert list(a.world.start) == list(again.world.start) and list(a.world.goal) == list(
         again.world.goal
     )
+
+
+@pytest.mark.slow
+def test_a_sweep_with_a_failed_job_runs_every_job_then_exits_1_naming_it(tmp_path):
+    sweep = tmp_path / "sweep"
+    proc = quadnav(
+        "-m",
+        "planner.body.max_expansions=1,500000",  # the first job runs out of its budget
+        "world=step",
+        "stop_after=body",
+        "heightmap.resolution=0.1",
+        f"hydra.sweep.dir={sweep}",
+    )
+    assert proc.returncode == 1, proc.stderr[-3000:]
+    rows = results(sweep)
+    assert {name: r["status"] for name, r in rows.items()} == {
+        "0": "no_body_path",
+        "1": "stopped",
+    }
+    assert "[sweep] 1 job(s) did not succeed: 0 (no_body_path)" in proc.stderr

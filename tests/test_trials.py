@@ -85,7 +85,7 @@ def test_result_row_carries_the_drawn_poses(tmp_path):
 
     cfg = compose(["experiment=random_trials", "world=obstacle", "seed=2", "stop_after=world"])
     row = run(cfg, tmp_path / "run")
-    assert row["status"] == "ok"
+    assert row["status"] == "stopped"
     saved = json.loads((tmp_path / "run" / "result.json").read_text())
     assert saved["world_start"] == pytest.approx(list(cfg.world.start))
     assert saved["world_goal"] == pytest.approx(list(cfg.world.goal))

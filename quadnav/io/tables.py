@@ -13,6 +13,9 @@ then the rest) into ``--out`` (default: the first DIR), and prints the Markdown 
 - Failed runs are rows like any other, with their ``status`` and ``message``.
 - A ``result.json`` that cannot be read gives one warning naming the file and is skipped.
 - ``--plots`` adds ``search_time.png`` and ``success_rate.png``.
+- ``--suite`` writes the terrain suite's table instead (``terrain_suite.csv``/``.md``): a row
+  per world with the success rate, each failure status's count, median and 95th-percentile
+  time of each stage, and IK-failure ticks and collision seconds summed over the runs.
 - ``--with-report`` adds the report's own numbers (its Results table) as rows with
   ``source = report``, so a reproduction reads beside the original.
 """
@@ -280,6 +283,46 @@ def _failure_summary(statuses: pd.Series) -> str:
     return ", ".join(f"{s} x{n}" for s, n in counts.items())
 
 
+# The terrain suite's stage times: column -> its heading in the suite table
+SUITE_TIMES = {
+    "map_build_s": "maps",
+    "hl_search_s": "body",
+    "step_search_s": "steps",
+    "control_loop_s": "crawl",
+}
+
+
+def suite_table(df: pd.DataFrame) -> pd.DataFrame:
+    """One row per world: runs, success rate, failure counts, stage times, summed defects.
+
+    The success rate counts ``success`` (clean walks) only. Stage times are the median and
+    95th percentile over the runs that got that far (seconds); IK-failure ticks and
+    collision seconds are summed over every run of the world.
+    """
+    rows = []
+    for world, runs in df.groupby("world", sort=False):
+        ok = succeeded(runs)
+        row: dict = {"World": world, "runs": len(runs), "success": f"{ok.mean():.0%}"}
+        row["failures"] = _failure_summary(runs["status"]) or "-"
+        for col, name in SUITE_TIMES.items():
+            t = pd.to_numeric(runs.get(col), errors="coerce").dropna()
+            row[f"{name} median (s)"] = t.median() if len(t) else None
+            row[f"{name} p95 (s)"] = t.quantile(0.95) if len(t) else None
+        for col, name in (
+            ("ik_failures", "IK-failure ticks"),
+            ("self_collision_s", "self collision (s)"),
+            ("env_collision_s", "env collision (s)"),
+        ):
+            row[name] = pd.to_numeric(runs.get(col), errors="coerce").fillna(0).sum()
+        rows.append(row)
+    out = pd.DataFrame(rows)
+    if out.empty:
+        return out
+    out["IK-failure ticks"] = out["IK-failure ticks"].astype(int)
+    rank = out["World"].map(lambda w: WORLD_ORDER.index(w) if w in WORLD_ORDER else 99)
+    return out.assign(_r=rank).sort_values("_r", kind="stable").drop(columns="_r")
+
+
 def to_markdown(df: pd.DataFrame, digits: int = 3) -> str:
     """A GitHub Markdown table (pandas' own needs ``tabulate``, not a quadnav dependency)."""
 
@@ -306,8 +349,13 @@ def report_rows() -> pd.DataFrame:
     return pd.DataFrame(rows)
 
 
-def build_table(df: pd.DataFrame, by: Sequence[str] = ()) -> tuple[pd.DataFrame, pd.DataFrame]:
+def build_table(
+    df: pd.DataFrame, by: Sequence[str] = (), suite: bool = False
+) -> tuple[pd.DataFrame, pd.DataFrame]:
     """(CSV table, Markdown table) of the loaded rows."""
+    if suite:
+        table = suite_table(df)
+        return table, table
     if by:
         table = group(df, by)
         return table, table.dropna(axis=1, how="all")
@@ -340,11 +388,36 @@ def parse_args(argv: Sequence[str]) -> argparse.Namespace:
         "--plots", action="store_true", help="also write search_time.png and success_rate.png"
     )
     p.add_argument(
+        "--suite",
+        action="store_true",
+        help="the terrain suite's table: a row per world (success, failures, stage times)",
+    )
+    p.add_argument(
         "--with-report",
         action="store_true",
         help="add the report's own numbers as rows (source = report)",
     )
     return p.parse_args(list(argv))
+
+
+def _suite_header(sweep_dir: Path, n_runs: int, stamp: str) -> str:
+    """The command, wall time and machine of the sweep (from its .progress.json), as text."""
+    import contextlib
+    import json
+    import os
+    import time
+
+    state: dict = {}
+    with contextlib.suppress(OSError, ValueError):
+        state = json.loads((sweep_dir / ".progress.json").read_text())
+    command = "quadnav " + " ".join(state.get("argv") or ["experiment=terrain_suite"])
+    wall = time.time() - state["started"] if "started" in state else None
+    wall_text = f", wall time {wall / 60:.1f} min" if wall is not None else ""
+    machine = (
+        f"{platform.system()} {platform.machine()}, {os.cpu_count()} cores, "
+        f"Python {platform.python_version()}"
+    )
+    return f"\n`{command}`: {n_runs} runs{wall_text}, {machine}, {stamp}.\n\n"
 
 
 def main(argv: Sequence[str] | None = None) -> int:
@@ -364,7 +437,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     if args.with_report:
         df = pd.concat([report_rows(), df], ignore_index=True)
     try:
-        csv_table, md_table = build_table(df, args.by)
+        csv_table, md_table = build_table(df, args.by, suite=args.suite)
     except KeyError as exc:
         print(f"quadnav-report: error: {exc.args[0]}", file=sys.stderr)
         return 2
@@ -378,7 +451,12 @@ def main(argv: Sequence[str] | None = None) -> int:
         f"<!-- quadnav-report {' '.join(args.dirs)}: {n_runs} runs, {stamp}, "
         f"{platform.system()} {platform.machine()}, Python {platform.python_version()} -->\n"
     )
-    (out / "table.md").write_text(header + markdown)
+    if args.suite:
+        header += _suite_header(Path(args.dirs[0]), n_runs, stamp)
+    name = "terrain_suite" if args.suite else "table"
+    if args.suite:
+        csv_table.to_csv(out / f"{name}.csv", index=False)
+    (out / f"{name}.md").write_text(header + markdown)
     print(markdown, end="")
     if args.plots:
         from quadnav.io.figures import sweep_figures

@@ -50,3 +50,18 @@ def test_trial_poses_reject_impossible_margins():
         trial_poses(0, (0, 0, 2, 2), margin=1.5)
     with pytest.raises(ConfigError, match="trial.min_distance"):
         trial_poses(0, (0, 0, 4, 4), margin=1.0, min_distance=5.0)
+
+
+def test_sweep_failures_names_every_job_that_did_not_succeed(tmp_path):
+    from quadnav.progress import sweep_failures
+
+    statuses = ("ok", "ik_failure", "stopped", "no_step_plan")
+    for i, status in enumerate(statuses):
+        write_result(tmp_path / f"job{i}", {**empty_row(), "world": "flat", "status": status})
+    write_result(tmp_path / "job4", {**empty_row(), "status": "error"}, complete=False)
+    assert sweep_failures(tmp_path) == {
+        "job1": "ik_failure",
+        "job3": "no_step_plan",
+        "job4": "error",  # left incomplete: the sweep has ended, so it failed
+    }
+    assert sweep_status(tmp_path) == (4, 2)

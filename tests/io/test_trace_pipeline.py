@@ -33,7 +33,7 @@ def _read(path):
 
 def test_run_stopped_after_maps_leaves_trace_and_figure(cfg_factory, tmp_path):
     row, out = _run(cfg_factory, tmp_path, "world=ramp", "stop_after=maps")
-    assert row["status"] == "ok" and not row.get("output_errors")
+    assert row["status"] == "stopped" and not row.get("output_errors")
     _, counts = _read(out / "trace.mcap")
     assert counts["/map/height"] == 1 and counts["/scene/terrain"] == 1
     assert "/joint_states" not in counts

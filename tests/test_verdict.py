@@ -1,0 +1,100 @@
+"""A run succeeds only on a clean walk: the verdict's rules, and each status on a real run."""
+
+from __future__ import annotations
+
+import json
+
+import pytest
+from quadnav_cli import run_cli
+
+from quadnav.verdict import WALK_FAILURES, failure_reasons
+
+CLEAN = {
+    "goal_reached": True,
+    "ik_failures": 0,
+    "self_collision_s": 0.0,
+    "env_collision_s": 0.0,
+    "min_stability_margin_m": 0.08,
+}
+REPLAY = {"sim_fell": False, "sim_goal_err_m": 0.05}
+
+
+def test_a_clean_walk_has_no_reason():
+    assert failure_reasons(CLEAN, tolerance=0.2, replayed=False) == []
+    assert failure_reasons({**CLEAN, **REPLAY}, tolerance=0.2, replayed=True) == []
+
+
+@pytest.mark.parametrize(
+    ("change", "reason"),
+    [
+        ({"goal_reached": False}, "off_goal"),
+        ({"ik_failures": 1}, "ik_failure"),
+        ({"self_collision_s": 0.01}, "self_collision"),
+        ({"env_collision_s": 0.01}, "env_collision"),
+        ({"min_stability_margin_m": 0.0}, "unstable"),  # on the edge is not stable
+        ({"min_stability_margin_m": -0.02}, "unstable"),
+    ],
+)
+def test_each_defect_is_its_own_reason(change, reason):
+    assert failure_reasons({**CLEAN, **change}, tolerance=0.2, replayed=False) == [reason]
+
+
+def test_a_replay_must_stay_up_and_end_at_the_goal():
+    assert failure_reasons({**CLEAN, **REPLAY, "sim_fell": True}, 0.2, True) == ["sim_fell"]
+    off = {**CLEAN, **REPLAY, "sim_goal_err_m": 0.25}
+    assert failure_reasons(off, 0.2, True) == ["sim_off_goal"]
+    assert failure_reasons(off, 0.3, True) == []
+    # sim metrics only count when a replay ran
+    assert failure_reasons({**CLEAN, "sim_fell": True}, 0.2, False) == []
+
+
+def test_reasons_come_in_order_and_nothing_unmeasured_passes():
+    everything = {
+        "goal_reached": False,
+        "ik_failures": 3,
+        "self_collision_s": 1.0,
+        "env_collision_s": 1.0,
+        "min_stability_margin_m": -1.0,
+        "sim_fell": True,
+        "sim_goal_err_m": 3.0,
+    }
+    assert failure_reasons(everything, 0.2, True) == list(WALK_FAILURES)
+    assert failure_reasons({}, 0.2, True) == list(WALK_FAILURES)
+
+
+# ---- each status on a small world made to produce it (the real pipeline, via the CLI) --------
+
+# overrides on world=step that make the walk fail in one known way, and the status expected
+MADE_TO_FAIL = {
+    # the step planner stops 2.4 m short: the walk is clean but ends far from the goal
+    "off_goal": ["planner.steps.goal_threshold=3.0"],
+    # one damped-least-squares iteration per tick: most ticks miss their targets
+    "ik_failure": ["robot.ik_max_iterations=1"],
+    # every link within 0.2 m of the ground touches it
+    "env_collision": ["collision.contact_margin=0.2"],
+    # a torso that tilts by 0.2 degrees has fallen
+    "sim_fell": ["sim=pybullet", "sim.fall_tilt_deg=0.2"],
+}
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("status", MADE_TO_FAIL, ids=list(MADE_TO_FAIL))
+def test_a_dirty_walk_fails_with_its_status_and_exit_code_1(tmp_path, status):
+    out = tmp_path / "run"
+    proc = run_cli("world=step", "trace.rate_hz=5", *MADE_TO_FAIL[status], f"hydra.run.dir={out}")
+    row = json.loads((out / "result.json").read_text())
+    assert proc.returncode == 1, proc.stderr[-2000:]
+    assert row["success"] is False and row["status"] == status, row["message"]
+    assert row["failure_reasons"][0] == status
+    assert row["message"].startswith("not a clean walk: " + status)
+    assert f"step: {status}" in proc.stdout
+
+
+@pytest.mark.slow
+def test_the_same_world_walked_cleanly_is_a_success(tmp_path):
+    out = tmp_path / "run"
+    proc = run_cli("world=step", "trace.rate_hz=5", f"hydra.run.dir={out}")
+    row = json.loads((out / "result.json").read_text())
+    assert proc.returncode == 0, proc.stderr[-2000:]
+    assert row["success"] is True and row["status"] == "ok" and row["failure_reasons"] == []
+    assert row["ik_failures"] == 0 and row["env_collision_s"] == 0.0
