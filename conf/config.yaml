@@ -1,4 +1,4 @@
-# quadnav's primary config: one option per pluggable stage (see conf/README.md).
+# quadnav's primary config: one option per pluggable stage (see README.md, "Config groups").
 # `quadnav` with no arguments runs the whole pipeline on the flat world.
 defaults:
   - world: flat
@@ -11,6 +11,7 @@ defaults:
   - collision: pybullet
   - sim: none
   - _self_
+  - preset: quadnav      # quadnav | report_like (quadnav's additions off)
   - experiment: null
 
 # seeds everything random (fractal worlds take world.seed, which defaults to this)

@@ -155,11 +155,13 @@ class SweepReport(Callback):
         with_report: bool = False,
         plots: bool = False,
         suite: bool = False,
+        paper: bool = False,
     ) -> None:
         self.by = list(by or [])
         self.with_report = with_report
         self.plots = plots
         self.suite = suite
+        self.paper = paper
 
     def on_multirun_end(self, config: DictConfig, **kwargs: Any) -> None:
         from quadnav.io.tables import main as report
@@ -168,7 +170,7 @@ class SweepReport(Callback):
         if self.by:
             argv += ["--by", *self.by]
         argv += ["--with-report"] * self.with_report + ["--plots"] * self.plots
-        argv += ["--suite"] * self.suite
+        argv += ["--suite"] * self.suite + ["--paper"] * self.paper
         try:
             report(argv)
         except Exception as exc:  # the sweep's results are on disk; the table can be made again

@@ -30,7 +30,7 @@ GROUPS = {
 }
 OPTIONS = sorted(
     (group, p.stem)
-    for group in [*GROUPS, "robot", "collision", "experiment"]
+    for group in [*GROUPS, "robot", "collision", "experiment", "preset"]
     for p in (CONF_DIR / group).glob("*.yaml")
 )
 

@@ -349,13 +349,69 @@ def report_rows() -> pd.DataFrame:
     return pd.DataFrame(rows)
 
 
+# What quadnav does by default beyond the report, and the preset=report_like setting that
+# turns each off (the paper table names them, so a reader knows what each row ran).
+BEYOND_REPORT = (
+    ("torso rotation optimiser", "gait.torso_rotation=optimise", "fixed"),
+    (
+        "configuration-space planner (OMPL) for colliding transitions",
+        "gait.cspace_planner=ompl",
+        "none",
+    ),
+    ("step planner's torso-shift check", "planner.steps.w_shift=.inf", "0"),
+    ("step planner's stability term", "planner.steps.w_stability=10", "0"),
+    (
+        "step planner's phase correction (every step dL)",
+        "planner.steps.phase_correction=true",
+        "false",
+    ),
+    (
+        "step planner's path heuristic with the step cost",
+        "planner.steps.heuristic=path",
+        "report, h_step_cost=false",
+    ),
+    ("body planner's exact cost-to-go heuristic", "planner.body.heuristic=auto", "report"),
+)
+
+
+def paper_layout(df: pd.DataFrame) -> pd.DataFrame:
+    """The report's five columns and a source per row: ``report``, ``quadnav`` or
+    ``quadnav, <preset>`` (a preset other than the defaults, e.g. ``report_like``)."""
+    df = order_rows(df)
+    preset = (
+        df["choices"].map(lambda c: c.get("preset") if isinstance(c, dict) else None)
+        if "choices" in df.columns
+        else pd.Series(None, index=df.index)
+    )
+    source = [
+        "report" if src == "report" else ("quadnav" if p in (None, "quadnav") else f"quadnav, {p}")
+        for src, p in zip(df.get("source", ["quadnav"] * len(df)), preset, strict=True)
+    ]
+    out = df.assign(source=source)
+    cols = ["world", "source", *[c for c in REPORT_COLUMNS if c != "world"]]
+    return _integers(out[[c for c in cols if c in out.columns]]).rename(columns=REPORT_COLUMNS)
+
+
+def paper_notes() -> str:
+    """The defaults that go beyond the report, as Markdown (written under the paper table)."""
+    lines = [
+        "quadnav's rows run every default. These go beyond the report; `preset=report_like`",
+        "turns each off (its value in brackets):",
+        "",
+    ]
+    lines += [f"- {what}: `{key}` (`{off}`)" for what, key, off in BEYOND_REPORT]
+    return "\n".join(lines) + "\n"
+
+
 def build_table(
-    df: pd.DataFrame, by: Sequence[str] = (), suite: bool = False
+    df: pd.DataFrame, by: Sequence[str] = (), suite: bool = False, paper: bool = False
 ) -> tuple[pd.DataFrame, pd.DataFrame]:
     """(CSV table, Markdown table) of the loaded rows."""
     if suite:
         table = suite_table(df)
         return table, table
+    if paper:  # every column in the CSV, the report's five (and the source) in the Markdown
+        return layout(order_rows(df), markdown=False), paper_layout(df)
     if by:
         table = group(df, by)
         return table, table.dropna(axis=1, how="all")
@@ -386,6 +442,12 @@ def parse_args(argv: Sequence[str]) -> argparse.Namespace:
     )
     p.add_argument(
         "--plots", action="store_true", help="also write search_time.png and success_rate.png"
+    )
+    p.add_argument(
+        "--paper",
+        action="store_true",
+        help="the report's table: its five columns and a source per row in the Markdown "
+        "(implies --with-report; every column in the CSV)",
     )
     p.add_argument(
         "--suite",
@@ -434,10 +496,10 @@ def main(argv: Sequence[str] | None = None) -> int:
         )
         return 1
     n_runs = len(df)
-    if args.with_report:
+    if args.with_report or args.paper:
         df = pd.concat([report_rows(), df], ignore_index=True)
     try:
-        csv_table, md_table = build_table(df, args.by, suite=args.suite)
+        csv_table, md_table = build_table(df, args.by, suite=args.suite, paper=args.paper)
     except KeyError as exc:
         print(f"quadnav-report: error: {exc.args[0]}", file=sys.stderr)
         return 2
@@ -453,8 +515,10 @@ def main(argv: Sequence[str] | None = None) -> int:
     )
     if args.suite:
         header += _suite_header(Path(args.dirs[0]), n_runs, stamp)
-    name = "terrain_suite" if args.suite else "table"
-    if args.suite:
+    name = "terrain_suite" if args.suite else "paper_table" if args.paper else "table"
+    if args.paper:
+        markdown += "\n" + paper_notes()
+    if name != "table":
         csv_table.to_csv(out / f"{name}.csv", index=False)
     (out / f"{name}.md").write_text(header + markdown)
     print(markdown, end="")
@@ -462,7 +526,8 @@ def main(argv: Sequence[str] | None = None) -> int:
         from quadnav.io.figures import sweep_figures
 
         for path in sweep_figures(
-            df[df.get("source", "quadnav") != "report"] if args.with_report else df, out
+            df[df.get("source", "quadnav") != "report"] if args.with_report or args.paper else df,
+            out,
         ):
             print(f"quadnav-report: wrote {path}", file=sys.stderr)
     print(

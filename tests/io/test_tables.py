@@ -130,3 +130,56 @@ def test_with_report_rows_and_plots(tmp_path):
 def test_markdown_cells():
     df = pd.DataFrame({"a": [1.23456, float("nan")], "b": [True, None], "c": ["x|y", "z"]})
     assert to_markdown(df).splitlines()[2:] == ["| 1.235 | yes | x\\|y |", "|  |  | z |"]
+
+
+def test_a_row_is_a_success_only_when_its_walk_was_clean(tmp_path, capsys):
+    d = tmp_path / "runs"
+    write_result(d / "0", good("blocks"))
+    # an old-style row: status ok, but it walked with IK failures and has no verdict
+    legacy = good("blocks", seed=1, ik=37)
+    legacy.pop("success")
+    write_result(d / "1", legacy)
+    write_result(d / "2", row("blocks", 2, status="env_collision", env_collision_s=0.4))
+    assert main([str(d), "--by", "world"]) == 0
+    table = pd.read_csv(d / "table.csv")
+    assert table.loc[0, "success_rate"] == pytest.approx(1 / 3)
+    assert table.loc[0, "failures"] == "env_collision x1"
+
+
+def test_corrupt_rows_are_skipped_with_a_warning_naming_them(tmp_path, capsys):
+    d = tmp_path / "runs"
+    write_result(d / "0", good("flat"))
+    (d / "1").mkdir()
+    (d / "1" / "result.json").write_text('{"status": 5}')
+    (d / "2").mkdir()
+    (d / "2" / "result.json").write_text('["ok"]')
+    assert main([str(d)]) == 0
+    err = capsys.readouterr().err
+    warnings = [w for w in err.splitlines() if "warning" in w]
+    assert len(warnings) == 2
+    assert str(d / "1" / "result.json") in warnings[0] and "'status' is 5" in warnings[0]
+    assert str(d / "2" / "result.json") in warnings[1]
+
+
+def test_paper_table_has_the_reports_columns_and_a_source(tmp_path, capsys):
+    d = tmp_path / "paper"
+    ours = good("fractal", hl=0.04)
+    ours["choices"] = {"world": "fractal", "preset": "quadnav"}
+    like = good("fractal", hl=0.2, ik=12)
+    like["choices"] = {"world": "fractal", "preset": "report_like"}
+    write_result(d / "a", ours)
+    write_result(d / "b", like)
+    assert main([str(d), "--paper"]) == 0
+    md = (d / "paper_table.md").read_text()
+    lines = [line for line in md.splitlines() if line.startswith("|")]
+    assert (
+        lines[0]
+        == "| " + " | ".join(["World", "source", *list(REPORT_COLUMNS.values())[1:]]) + " |"
+    )
+    body = {line.split("|")[2].strip(): line for line in lines[2:] if "| fractal |" in line}
+    assert set(body) == {"report", "quadnav", "quadnav, report_like"}
+    assert "| 113 | 8.200 |" in body["report"] and "| 12 |" in body["quadnav, report_like"]
+    assert "status" not in lines[0] and "ok" not in body["report"]
+    assert "`preset=report_like`" in md and "gait.torso_rotation=optimise" in md
+    csv = pd.read_csv(d / "paper_table.csv")
+    assert "git_commit" in csv.columns and csv["status"].isna().sum() == 3  # the report's rows

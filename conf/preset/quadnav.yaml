@@ -1,0 +1,2 @@
+# @package _global_
+# preset=quadnav (default): every option at its own default, quadnav's additions on.

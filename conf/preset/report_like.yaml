@@ -1,0 +1,15 @@
+# @package _global_
+# preset=report_like: the report's planners and crawl, with quadnav's additions off, so a table
+# shows what each addition buys (experiment=paper runs both presets on every world).
+gait:
+  torso_rotation: fixed          # roll = pitch = 0, yaw = heading (the report)
+  cspace_planner: none           # no configuration-space planner for colliding transitions
+planner:
+  body:
+    heuristic: report            # Algorithm 3 only, not the exact cost-to-go
+  steps:
+    w_shift: 0                   # no torso-shift check
+    w_stability: 0               # no stability term
+    phase_correction: false      # desired footholds dL ahead of the mean of the feet
+    heuristic: report            # Algorithm 7's distance to the goal
+    h_step_cost: false           # ... with the plain heuristic weight
