@@ -1,9 +1,11 @@
 """Worlds: terrain meshes and obstacles with a region, start and goal.
 
-The built-in generators (``world`` config group): FlatWorld, ObstacleWorld, FractalWorld,
-RampWorld, StepWorld and MeshFileWorld, all RegionWorldGenerator subclasses.
+The built-in generators (``world`` config group): FlatWorld, ObstacleWorld, BlocksWorld,
+TerracesWorld, FractalWorld, CinderBlocksWorld, RampWorld, StepWorld and MeshFileWorld, all
+RegionWorldGenerator subclasses.
 """
 
+from quadnav.world.blocks import BlocksWorld
 from quadnav.world.flat import FlatWorld
 from quadnav.world.fractal import FractalWorld
 from quadnav.world.generator import RegionWorldGenerator
@@ -14,6 +16,7 @@ from quadnav.world.step import StepWorld
 from quadnav.world.world import Pose2, Region, World, WorldGenerator
 
 __all__ = [
+    "BlocksWorld",
     "FlatWorld",
     "FractalWorld",
     "MeshFileWorld",

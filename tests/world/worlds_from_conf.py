@@ -11,6 +11,7 @@ from quadnav.world.world import World, WorldGenerator
 WORLD_NAMES = (
     "flat",
     "obstacle",
+    "blocks",
     "fractal",
     "ramp",
     "step",
