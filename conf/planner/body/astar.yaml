@@ -31,6 +31,9 @@ w_side_slope: 2.0        # cost per tan^2 of the feet's plane's roll across the 
 w_roughness: 1.0         # cost of the reach test's limb offset, per max_leg_offset_m (0..1 per state); 0 = off
 w_crab: 2.0              # crabbing: each move also costs w_g * w_crab * its x-y length * sin^2(direction of travel
                          # - heading); walking backwards is free (sin^2); sideways costs 3x forwards; 0 = off
+w_turn: 5.0              # turning: each move also costs w_g * w_turn * |yaw change| (per radian; a 22.5 deg turn ~ 2 m
+                         # of travel): without it the heading wiggles with every cheaper foothold, and the step planner
+                         # spreads wide where the stance turns 45 deg in 0.2 m; 0 = off (the metric's yaw term only)
 max_expansions: 500000   # expansion budget; then status no_body_path
 time_budget_s: 20.0      # wall-clock budget of one plan (seconds); then no_body_path (load-dependent:
                          # max_expansions is the reproducible limit)

@@ -17,8 +17,10 @@ stability_point: support_centroid  # torso position during a swing: support_cent
 w_h: 2.0                 # heuristic weight (per metre of path left): high enough that a good step lowers f (a fast, near-greedy search), low
                          # enough that overshooting the desired foothold does not pay (best overshoot ~ w_h / (8 w_x) m)
 heuristic: path          # path = remaining body-path length from the torso's closest point; report = Algorithm 7's distance to the goal
-h_step_cost: true        # add to w_h the typical step cost (w_c x median foothold cost near the path + grid rounding) x 4 / dL:
-                         # without it a costly terrain makes f grow along every branch and the search goes wide
+h_step_cost: true        # add to w_h the typical step cost per metre (w_c x foothold cost near the path + grid rounding,
+                         # 4 steps per dL): without it a costly terrain makes f grow along every branch and the search goes wide
+h_cost_to_go: true       # ... as a local cost-to-go: the mean rate over the body path still ahead (each base-state foot's
+                         # median foothold cost within its successor radius); false = the median near the whole path, everywhere
 h_wx: 1.0                # heuristic / goal metric weight of x (per m^2; the path heuristic's weight of the remaining length)
 h_wy: 1.0                # heuristic / goal metric weight of y (per m^2)
 h_wyaw: 1.0              # heuristic / goal metric weight of yaw (per rad^2), wrapped to +-pi

@@ -14,7 +14,9 @@
   and makes the heuristic admissible. *(Addition)* a move also costs
   ``w_g * w_crab * xy length * sin^2(crab angle)``, the angle between its direction and the
   heading halfway through it: with the foot plane's side slope costed (traversability), a
-  route would otherwise turn the torso to face a slope and walk sideways along it.
+  route would otherwise turn the torso to face a slope and walk sideways along it; and
+  ``w_g * w_turn * |dyaw|`` (radians), so the heading does not wiggle (see
+  ``_plane_move_costs``).
 - **Heuristic (Algorithm 3).** ``w_h * sqrt(w_x dx^2 + w_y dy^2 + w_yaw dyaw^2)`` to the
   goal, yaw wrapped to ±pi. With ``w_h <= w_g * step_weight`` it is admissible and
   consistent (the foot costs are >= 0, and the metric obeys the triangle inequality),
@@ -109,6 +111,7 @@ class AStarBodyPlannerConfig(StateCostConfig):
     heuristic: str = "auto"  # report (Algorithm 3), terrain, lattice or auto: see the docstring
     auto_expansions: int = 250  # heuristic=auto: terrain-bound expansions before the exact bound
     w_crab: float = 2.0  # cost per metre of x-y move times sin^2(move direction - heading)
+    w_turn: float = 5.0  # cost per radian of yaw change
     max_lattice_states: int = 20_000_000  # refuse lattices bigger than this (memory)
     lattice_bound_max_states: int = 3_000_000  # the exact bound's graph: ~300 bytes per state
 
@@ -125,6 +128,7 @@ class AStarBodyPlannerConfig(StateCostConfig):
             )
         check_number("w_h", self.w_h, "weight", strict=False)
         check_number("w_crab", self.w_crab, "weight", strict=False)
+        check_number("w_turn", self.w_turn, "weight", strict=False)
         check_number("goal_threshold", self.goal_threshold, "metric units")
         check_number("max_expansions", self.max_expansions, "expansions", minimum=1, strict=False)
         check_number("time_budget_s", self.time_budget_s, "seconds")
@@ -327,7 +331,8 @@ class AStarBodyPlanner(BodyPlanner):
 
     def _plane_move_costs(self, lat: Lattice) -> np.ndarray:
         """``(n_yaw, 26)``: what each move costs from each yaw plane, entry cost aside:
-        ``w_g * (step_weight * |move| + w_crab * xy length * sin^2(crab))``, the crab angle
+        ``w_g * (step_weight * |move| + w_crab * xy length * sin^2(crab) + w_turn * |dyaw|)``,
+        the crab angle
         being the move's x-y direction against the heading halfway through the move. sin^2
         is the same a half turn apart: walking backwards is not crabbing, and the cost keeps
         the half-turn symmetry the folded bound uses."""
@@ -338,6 +343,10 @@ class AStarBodyPlanner(BodyPlanner):
             heading = lat.yaws[:, None] + 0.5 * math.radians(cfg.dyaw_deg) * MOVES[:, 2]
             direction = np.arctan2(MOVES[:, 1] * cfg.dy, MOVES[:, 0] * cfg.dx)
             cost += cfg.w_crab * xy * np.sin(direction - heading) ** 2
+        # turning: the metric's yaw term alone makes a 22.5 degree turn cost 0.39, four
+        # lattice steps, so routes wiggle their heading with every cheaper foothold, and a
+        # stance that turns 45 degrees in 0.2 m leaves the crawl few torso positions
+        cost += cfg.w_turn * math.radians(cfg.dyaw_deg) * np.abs(MOVES[:, 2])
         return cfg.w_g * cost
 
     def _successors(self, lat: Lattice, entry: np.ndarray) -> LatticeMoves:

@@ -45,8 +45,13 @@ What the search does, and where it departs from the report (each departure has a
   ``w_h' sqrt(h_wx rem^2 + h_wyaw dyaw^2)`` with ``rem`` the body path left after the
   torso's closest point (``heuristic: path``, default; the report's straight distance to
   the goal, ``h_wx dx^2 + h_wy dy^2``, misleads the search wherever the path detours) and
-  ``w_h' = w_h + 4 / dL * typical step cost`` with ``h_step_cost`` (default), so that on
-  costly terrain f does not grow along every branch.
+  ``w_h' = w_h + typical step cost per metre`` with ``h_step_cost`` (default), so that on
+  costly terrain f does not grow along every branch. With ``h_cost_to_go`` (default) that
+  rate is local: the mean, over the body path still ahead of the torso's closest point, of
+  the step cost per metre near each path point (each base-state foot's median foothold
+  cost within its successor radius, over dL, plus the parabola's grid rounding), so a path
+  whose last metres are costly (a cinder-block course: 0.31 against a whole-path median of
+  0.08) informs the search there instead of letting it spread wide.
 - **Goal** (Algorithms 4, 8): the weighted error to the goal pose below
   ``goal_threshold``; with ``full_cycle_goal`` (default) only after whole cycles (the next
   limb is the first of the step order), so the robot ends standing square on its footholds.
@@ -95,6 +100,7 @@ class AStarStepPlannerConfig:
     w_h: float = 2.0
     heuristic: str = "path"
     h_step_cost: bool = True
+    h_cost_to_go: bool = True
     h_wx: float = 1.0
     h_wy: float = 1.0
     h_wyaw: float = 1.0
@@ -271,9 +277,14 @@ class AStarStepPlanner(StepPlanner):
         tree = scatter.tree
         gx, gy, gyaw = (float(v) for v in goal)
         path_heuristic = c.heuristic == "path"
-        w_h = c.w_h + (
-            self._expected_step_cost(scatter, track) * 4.0 / dl if c.h_step_cost else 0.0
-        )
+        w_h = c.w_h
+        rate_to_go = None  # the local step-cost rate ahead, per dense path sample
+        if c.h_step_cost and c.h_cost_to_go and path_heuristic:
+            rate = self._step_cost_rate(scatter, track, base, radius, dl)
+            rate_to_go = track.mean_rate_to_go(rate)
+            dense_s = track.dense_s
+        elif c.h_step_cost:
+            w_h += self._expected_step_cost(scatter, track) * 4.0 / dl
 
         def goal_err(tx: float, ty: float, tyaw: float) -> float:
             dyaw = (tyaw - gyaw + math.pi) % (2.0 * math.pi) - math.pi
@@ -293,7 +304,8 @@ class AStarStepPlanner(StepPlanner):
                         np.maximum(s0 + (tx - x0_) * ux + (ty - y0_) * uy, 0.0), track.length
                     )
                 rem = track.length - s
-                return w_h * np.sqrt(c.h_wx * rem**2 + c.h_wyaw * dyaw**2)
+                w = w_h if rate_to_go is None else w_h + np.interp(s, dense_s, rate_to_go)
+                return w * np.sqrt(c.h_wx * rem**2 + c.h_wyaw * dyaw**2)
             return w_h * np.sqrt(
                 c.h_wx * (tx - gx) ** 2 + c.h_wy * (ty - gy) ** 2 + c.h_wyaw * dyaw**2
             )
@@ -450,6 +462,25 @@ class AStarStepPlanner(StepPlanner):
             "the goal cannot be reached",
             expansions,
         )
+
+    def _step_cost_rate(
+        self, scatter, track: PathTrack, base: np.ndarray, radius: list[float], dl: float
+    ) -> np.ndarray:
+        """The typical step cost per metre of travel at each body-path vertex: a cycle of
+        four steps advances dL, and limb i's step there pays about w_c times the median cost
+        of the footholds within its successor radius of its base-state foot (the desired
+        foothold), plus the parabola's mean over the foothold grid's rounding. A foot with
+        no foothold in reach counts the scatter list's largest cost."""
+        feet = base_state_feet(base, np.column_stack([track.xy, track.yaw]))  # (n, 4, 2)
+        cost = scatter.cost
+        worst = float(cost.max())
+        per_foot = np.empty(feet.shape[:2])
+        for li in range(4):
+            near = scatter.tree.query_ball_point(feet[:, li], radius[li])
+            per_foot[:, li] = [float(np.median(cost[n])) if n else worst for n in near]
+        g2 = scatter.granularity**2 / 12.0
+        step = self.cfg.w_c * per_foot.sum(axis=1) + 4.0 * (self.cfg.w_x + self.cfg.w_y) * g2
+        return step / dl
 
     def _expected_step_cost(self, scatter, track: PathTrack) -> float:
         """What a step typically pays: w_c times the median foothold cost within 1 m of the

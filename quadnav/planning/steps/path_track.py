@@ -5,7 +5,9 @@ the estimated torso and shifting the torso along the path by dL from there. ``Pa
 does both in arc length: ``project`` gives the closest point's arc length (of a copy of
 the path resampled every ``spacing`` metres, through a KD-tree, so many points project in
 one call), ``pose_at`` the (x, y, yaw) at an arc length, clamped to the ends, so beyond the
-goal the desired footholds are the goal's base-state feet.
+goal the desired footholds are the goal's base-state feet. ``mean_rate_to_go`` turns a cost
+rate given at the path's vertices (cost per metre of travel there) into the mean rate over
+the rest of the path from each arc length: the step planner's local cost-to-go.
 """
 
 from __future__ import annotations
@@ -48,6 +50,30 @@ class PathTrack:
         # plain lists for the scalar pose_at, which the step planner calls once per expansion
         self._s_list = self.s.tolist()
         self._pose_list = np.column_stack([self.xy, self.yaw]).tolist()
+
+    @property
+    def dense_s(self) -> np.ndarray:
+        """The arc lengths of the resampled path (``project`` answers with these)."""
+        return self._dense_s
+
+    def mean_rate_to_go(self, rate: np.ndarray) -> np.ndarray:
+        """Mean of ``rate`` over the path from each ``dense_s`` to the end: ``(n_dense,)``.
+
+        ``rate`` ``(len(self.xy),)`` is a cost per metre at each (kept) vertex, linear in
+        between, so ``mean * (length - s)`` is the cost of the rest of the path (trapezoid
+        rule, exact for the linear interpolant). At the end, where no path is left, it is
+        the rate there."""
+        r = np.asarray(rate, dtype=np.float64)
+        if r.shape != self.s.shape:
+            raise InputError(
+                f"rate must have one value per path vertex {self.s.shape}, got {r.shape}"
+            )
+        dense = np.interp(self._dense_s, self.s, r)
+        seg = 0.5 * (dense[1:] + dense[:-1]) * np.diff(self._dense_s)
+        to_go = np.concatenate([np.cumsum(seg[::-1])[::-1], [0.0]])
+        left = self.length - self._dense_s
+        with np.errstate(invalid="ignore", divide="ignore"):
+            return np.where(left > 1e-12, to_go / np.maximum(left, 1e-12), dense)
 
     def project(self, xy: np.ndarray) -> np.ndarray | float:
         """Arc length of the path point closest to ``xy`` (``(2,)`` or ``(n, 2)``)."""
