@@ -13,6 +13,7 @@ from quadnav.world.mesh_file import MeshFileWorld
 from quadnav.world.obstacle import ObstacleWorld
 from quadnav.world.ramp import RampWorld
 from quadnav.world.step import StepWorld
+from quadnav.world.terraces import TerracesWorld
 from quadnav.world.world import Pose2, Region, World, WorldGenerator
 
 __all__ = [
@@ -26,6 +27,7 @@ __all__ = [
     "Region",
     "RegionWorldGenerator",
     "StepWorld",
+    "TerracesWorld",
     "World",
     "WorldGenerator",
 ]

@@ -34,7 +34,9 @@ def test_every_world_option_builds(name):
         assert xmin <= x <= xmax and ymin <= y <= ymax
 
 
-@pytest.mark.parametrize("name", ["flat", "obstacle", "blocks", "fractal", "ramp", "step"])
+@pytest.mark.parametrize(
+    "name", ["flat", "obstacle", "blocks", "terraces", "fractal", "ramp", "step"]
+)
 def test_terrain_reaches_beyond_the_region(name):
     world = make_world(name)
     (bx0, by0, _), (bx1, by1, _) = world.terrain[0].bounds

@@ -12,6 +12,7 @@ WORLD_NAMES = (
     "flat",
     "obstacle",
     "blocks",
+    "terraces",
     "fractal",
     "ramp",
     "step",
