@@ -10,6 +10,7 @@ from quadnav.errors import ConfigError, StageFailure
 from quadnav.maps.scatter import build_scatter
 from quadnav.maps.terrain import TerrainMaps
 from quadnav.planning.steps.astar import AStarStepPlanner, stance_margin
+from quadnav.planning.steps.path_track import PathTrack
 from quadnav.planning.steps.torso_estimate import base_state_feet, estimate_torso
 from quadnav.planning.steps.validity import kinematically_valid
 
@@ -203,3 +204,39 @@ def test_the_plan_is_deterministic(flat, robot, reach):
 def test_bad_parameters_name_the_key(params, key):
     with pytest.raises(ConfigError, match=key.replace(".", r"\.")):
         AStarStepPlanner(**params)
+
+
+def costly_end_maps(cost_from_x: float = 3.0, cost: float = 0.6) -> TerrainMaps:
+    """Flat ground whose footholds cost ``cost`` from ``cost_from_x`` on (the last metres)."""
+    maps = flat_maps()
+    gx, _ = maps.cost.mesh_xy()
+    c = maps.cost.with_data(np.where(gx >= cost_from_x, cost, 0.0))
+    return TerrainMaps(maps.height, maps.gradient, c, build_scatter(maps.height, c, 0.1, 0.9))
+
+
+def test_the_local_cost_to_go_knows_the_costly_end(robot, reach):
+    """The step-cost rate per metre at a path vertex is w_c * the four desired footholds'
+    median costs / dL plus the parabola's grid rounding 4 (w_x + w_y) g^2 / 12 / dL; with
+    footholds costing 0.6 over the last metre of a 4 m path, the start's mean rate ahead is
+    a quarter of the costly rate more than the free one (to the half-metre ramp where the
+    feet straddle x = 3), and the search that knows it goes straight, where the one using
+    the whole path's median (0: most footholds near the path are free) spreads wide."""
+    maps = costly_end_maps()
+    path = straight_path()
+    planner = AStarStepPlanner()
+    track = PathTrack(path.poses)
+    radius = [float(r) for r in reach.foot_radius]
+    rate = planner._step_cost_rate(maps.scatter, track, np.array(BASE), radius, DL)
+    free = 4 * (20.0 + 5.0) * GRANULARITY**2 / 12.0 / DL
+    costly = free + 4 * 0.6 / DL
+    x = track.xy[:, 0]
+    np.testing.assert_allclose(rate[x <= 3.0 - 0.67 - 0.3], free)  # every foot before x = 3
+    np.testing.assert_allclose(rate[x >= 3.0 + 0.67 + 0.3], costly)  # every foot past it
+    mean0 = float(track.mean_rate_to_go(rate)[0])
+    assert free + 0.2 * (costly - free) < mean0 < free + 0.5 * (costly - free)
+    goal = (4.0, 0.0, 0.0)
+    local = planner.plan(maps, path, robot, reach, (0.0, 0.0, 0.0), goal)
+    assert local.expansions <= 3 * local.n_steps  # (145 expansions for 72 steps)
+    median = AStarStepPlanner(h_cost_to_go=False, max_expansions=1000)
+    with pytest.raises(StageFailure):  # (> 4000 expansions: it spreads wide before x = 3)
+        median.plan(maps, path, robot, reach, (0.0, 0.0, 0.0), goal)

@@ -134,3 +134,17 @@ def test_torso_can_shift_agrees_with_the_gaits_support_region():
     assert said.sum() >= 0.8 * region.sum() and 0 < region.sum() < len(region)
     far = torso_can_shift(base, 3, base[2:3] + [3.0, 0.0], np.zeros(1), base, radii, margin)
     assert not far[0]
+
+
+def test_mean_rate_to_go_of_a_path_with_a_costly_end():
+    """A 4 m path, 0.1 per metre up to 2.9 m and 1.0 from 3.0 m (linear in between): the
+    rest of the path costs 0.1 * 2.9 + 0.055 + 1.0 from the start, 0.1 * 0.9 + 0.055 + 1.0
+    from 2 m; beyond 3 m the mean is 1.0, and at the end it is the end's rate."""
+    xs = np.round(np.arange(0.0, 4.0001, 0.1), 10)
+    track = PathTrack(np.column_stack([xs, np.zeros_like(xs), np.zeros_like(xs)]))
+    rate = np.where(xs < 2.95, 0.1, 1.0)
+    mean = track.mean_rate_to_go(rate)
+    at = {s: float(np.interp(s, track.dense_s, mean)) for s in (0.0, 2.0, 3.5, 4.0)}
+    assert at[0.0] == pytest.approx((0.29 + 0.055 + 1.0) / 4.0)
+    assert at[2.0] == pytest.approx((0.09 + 0.055 + 1.0) / 2.0)
+    assert at[3.5] == pytest.approx(1.0) and at[4.0] == pytest.approx(1.0)
