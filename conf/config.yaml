@@ -30,8 +30,8 @@ stop_after: null
 
 # the MCAP trace (trace.mcap)
 trace:
-  rate_hz: null      # the per-tick topics (/tf, joints, feet, metrics, /sim/...) at this rate (Hz);
-                     # null = every control tick (100 Hz: ~58 MB for a flat run, 10 Hz: a tenth)
+  rate_hz: 20        # the per-tick topics (/tf, joints, feet, metrics, /sim/...) at this rate (Hz);
+                     # null = every control tick (100 Hz: ~58 MB for a flat run, 20 Hz: about a fifth)
 
 hydra:
   job:

@@ -43,7 +43,12 @@ def test_maps_run_writes_the_run_directory(tmp_path):
         assert (out / "maps" / f"{name}.pkl").is_file()
     assert (out / "figures" / "cost_map.png").is_file() and (out / "trace.mcap").is_file()
     row = json.loads((out / "result.json").read_text())
-    assert row["status"] == "stopped" and row["success"] is None and row["complete"] and row["world"] == "step"
+    assert (
+        row["status"] == "stopped"
+        and row["success"] is None
+        and row["complete"]
+        and row["world"] == "step"
+    )
     assert row["map_build_s"] > 0 and row["hl_search_s"] is None  # later stages not run
 
 
@@ -93,3 +98,17 @@ def test_an_interrupted_run_keeps_a_readable_trace_and_reruns(tmp_path, monkeypa
     assert row["failed_stage"] == "maps" and not is_complete(out)
     with open(out / "trace.mcap", "rb") as f:
         assert make_reader(f).get_summary() is not None
+
+
+def test_pybullet_prints_no_banner(tmp_path):
+    proc = run_cli(
+        "world=step",
+        "heightmap=pybullet",
+        "heightmap.resolution=0.1",
+        "stop_after=maps",
+        f"hydra.run.dir={tmp_path / 'run'}",
+        timeout=120,
+    )
+    assert proc.returncode == 0, proc.stderr
+    assert "build time" not in proc.stdout + proc.stderr
+    assert proc.stdout.strip().startswith("quadnav: step: stopped")

@@ -8,8 +8,9 @@ negative ``contactDistance`` is penetration) on the pairs the shared broad phase
 from __future__ import annotations
 
 import numpy as np
-import pybullet as pb
 
+from quadnav.bullet import connect_direct
+from quadnav.bullet import pybullet as pb
 from quadnav.collision.scene import SceneChecker
 from quadnav.robot.transforms import matrix_to_quat
 from quadnav.robot.urdf import Shape
@@ -21,7 +22,7 @@ class PybulletChecker(SceneChecker):
 
     def __init__(self, robot, world, **params) -> None:
         super().__init__(robot, world, **params)
-        self.client = pb.connect(pb.DIRECT)
+        self.client = connect_direct()
         cid = self.client
         self.bodies = [
             pb.createMultiBody(

@@ -202,15 +202,18 @@ def write_trace(path: str | Path, cfg: DictConfig | None, state) -> Path:
 class TraceOptions:
     """The config's ``trace`` keys: how much of the motion the trace keeps."""
 
-    rate_hz: float | None = None  # the per-tick topics at this rate; None: every control tick
+    # the per-tick topics at this rate; None: every control tick (conf/config.yaml's default)
+    rate_hz: float | None = 20.0
 
     @classmethod
     def from_cfg(cls, cfg: DictConfig | None) -> TraceOptions:
         """The options of ``cfg.trace`` (absent: the defaults); ConfigError names a bad key."""
         node = cfg.get("trace") if cfg is not None else None
-        rate = None if node is None else node.get("rate_hz")
-        if rate is None:
+        if node is None or "rate_hz" not in node:
             return cls()
+        rate = node.get("rate_hz")
+        if rate is None:
+            return cls(None)
         if isinstance(rate, bool) or not isinstance(rate, int | float) or not rate > 0:
             raise ConfigError(
                 f"trace.rate_hz={rate}: must be a number > 0 (Hz), or null for every control tick"

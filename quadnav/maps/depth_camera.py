@@ -19,8 +19,8 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-import pybullet as p
 
+from quadnav.bullet import pybullet as p
 from quadnav.errors import ConfigError
 
 View = tuple[np.ndarray, np.ndarray, np.ndarray]  # eye, target, up (world frame)

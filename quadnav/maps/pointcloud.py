@@ -13,10 +13,11 @@ import logging
 from pathlib import Path
 
 import numpy as np
-import pybullet as p
 import trimesh
 from scipy import ndimage
 
+from quadnav.bullet import connect_direct
+from quadnav.bullet import pybullet as p
 from quadnav.errors import ConfigError, InputError
 from quadnav.maps.depth_camera import (
     CameraIntrinsics,
@@ -301,7 +302,7 @@ class PointCloudHeightMapper(HeightMapper):
     def camera_points(self, world: World, rng: np.random.Generator) -> tuple[np.ndarray, int]:
         """Render every view of ``world`` in a fresh DIRECT client; return the world points."""
         views = self.camera_views(world)
-        client = p.connect(p.DIRECT)
+        client = connect_direct()
         try:
             load_world(client, world)
             clouds = []

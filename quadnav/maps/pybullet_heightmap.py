@@ -11,8 +11,9 @@ highest surface.
 from __future__ import annotations
 
 import numpy as np
-import pybullet as p
 
+from quadnav.bullet import connect_direct
+from quadnav.bullet import pybullet as p
 from quadnav.maps.grid_map import GridMap
 from quadnav.maps.height import HeightMapper
 from quadnav.world.world import World
@@ -35,7 +36,7 @@ class PybulletHeightMapper(HeightMapper):
         froms = np.column_stack([x, y, np.full_like(x, z_top)])
         tos = np.column_stack([x, y, np.full_like(x, z_bottom)])
         z = np.full(x.shape, np.nan)
-        cid = p.connect(p.DIRECT)
+        cid = connect_direct()
         try:
             for mesh in meshes:
                 shape = p.createCollisionShape(

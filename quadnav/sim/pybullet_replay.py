@@ -40,8 +40,9 @@ from __future__ import annotations
 import time
 
 import numpy as np
-import pybullet as p
 
+from quadnav.bullet import connect_direct
+from quadnav.bullet import pybullet as p
 from quadnav.errors import ConfigError, InputError
 from quadnav.sim.base import Simulator
 from quadnav.sim.pybullet_world import load_world
@@ -134,7 +135,7 @@ class PybulletSimulator(Simulator):
         """
         _check_motion(motion, robot)
         wall0 = time.perf_counter()
-        client = p.connect(p.DIRECT)
+        client = connect_direct()
         try:
             body, joints, feet = self._load(client, motion, world, robot)
             self._settle(client, body, joints, motion.joints[0])

@@ -11,9 +11,9 @@ from __future__ import annotations
 import tempfile
 from pathlib import Path
 
-import pybullet as p
 import trimesh
 
+from quadnav.bullet import pybullet as p
 from quadnav.world.world import World
 
 

@@ -185,13 +185,14 @@ def test_trace_leaves_a_disabled_collector_disabled(tmp_path, full_state):
 
 
 def test_trace_rate_keeps_one_tick_in_k_and_the_last():
-    every = TraceOptions()
+    every = TraceOptions(rate_hz=None)
     np.testing.assert_array_equal(every.ticks(5, 0.01), np.arange(5))
     ten = TraceOptions(rate_hz=10.0)
     np.testing.assert_array_equal(ten.ticks(101, 0.01), np.arange(0, 101, 10))
     np.testing.assert_array_equal(ten.ticks(95, 0.01), [*range(0, 95, 10), 94])
     np.testing.assert_array_equal(TraceOptions(rate_hz=1e3).ticks(4, 0.01), np.arange(4))
     assert TraceOptions.from_cfg(OmegaConf.create({"trace": {"rate_hz": None}})) == every
+    assert TraceOptions() == TraceOptions.from_cfg(OmegaConf.create({})) == TraceOptions(20.0)
     with pytest.raises(ConfigError, match="trace.rate_hz=0"):
         TraceOptions.from_cfg(OmegaConf.create({"trace": {"rate_hz": 0}}))
 

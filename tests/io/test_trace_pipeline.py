@@ -42,7 +42,9 @@ def test_run_stopped_after_maps_leaves_trace_and_figure(cfg_factory, tmp_path):
 
 @pytest.mark.slow
 def test_full_run_trace_has_one_joint_state_per_tick(cfg_factory, tmp_path):
-    row, out = _run(cfg_factory, tmp_path, "world=flat", "world.goal=[3.0,3.0,0.0]")
+    row, out = _run(
+        cfg_factory, tmp_path, "world=flat", "world.goal=[3.0,3.0,0.0]", "trace.rate_hz=null"
+    )
     assert row["status"] == "ok", row["message"]
     assert not row.get("output_errors"), row.get("output_errors")
     summary, counts = _read(out / "trace.mcap")
