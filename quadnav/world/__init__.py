@@ -6,6 +6,7 @@ RegionWorldGenerator subclasses.
 """
 
 from quadnav.world.blocks import BlocksWorld
+from quadnav.world.cinder_blocks import CinderBlocksWorld
 from quadnav.world.flat import FlatWorld
 from quadnav.world.fractal import FractalWorld
 from quadnav.world.generator import RegionWorldGenerator
@@ -18,6 +19,7 @@ from quadnav.world.world import Pose2, Region, World, WorldGenerator
 
 __all__ = [
     "BlocksWorld",
+    "CinderBlocksWorld",
     "FlatWorld",
     "FractalWorld",
     "MeshFileWorld",

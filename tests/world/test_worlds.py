@@ -34,9 +34,7 @@ def test_every_world_option_builds(name):
         assert xmin <= x <= xmax and ymin <= y <= ymax
 
 
-@pytest.mark.parametrize(
-    "name", ["flat", "obstacle", "blocks", "terraces", "fractal", "ramp", "step"]
-)
+@pytest.mark.parametrize("name", [n for n in WORLD_NAMES if n != "mesh"])
 def test_terrain_reaches_beyond_the_region(name):
     world = make_world(name)
     (bx0, by0, _), (bx1, by1, _) = world.terrain[0].bounds

@@ -14,6 +14,7 @@ WORLD_NAMES = (
     "blocks",
     "terraces",
     "fractal",
+    "cinder_blocks",
     "ramp",
     "step",
     "mesh",
