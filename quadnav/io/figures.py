@@ -3,8 +3,10 @@
 Per run, ``write_figures(out_dir, state)`` draws what the run made (``state`` is the
 pipeline's RunState; any field may be None):
 
-- ``cost_map.png``: height map and cost map side by side, start and goal, the body path,
-  and the footholds in one colour per leg (when maps exist);
+- ``cost_map.png``: height map and cost map, start and goal, the body path, and the
+  footholds in one colour per leg (when maps exist): side by side, or for a long, narrow
+  world (x extent over ``WIDE_ASPECT`` times the y extent) one above the other, each as wide
+  as the figure, so the terrain stays legible;
 - ``stability_margin.png``: the margin over motion time, IK failures and self
   collisions marked (when a motion exists);
 - ``foot_heights.png``: each foot's commanded height over motion time (when a motion exists).
@@ -25,6 +27,7 @@ from quadnav.io.trace_topics import LEG_COLORS
 from quadnav.robot.spec import LIMB_NAMES
 
 DPI = 110
+WIDE_ASPECT = 2.0  # maps longer than this times their width are drawn one above the other
 LEG_MARKERS = ("^", "v", "s", "o")  # limbs 1 FL, 2 FR, 3 BR, 4 BL
 
 
@@ -60,12 +63,25 @@ def _extent(grid) -> tuple[float, float, float, float]:
     return (xmin - h, xmax + h, ymin - h, ymax + h)
 
 
+def map_layout(grid) -> tuple[float, float, int, int]:
+    """(width, height, ncols, nrows) of the map figure: two panels side by side, or for a long,
+    narrow map (aspect > WIDE_ASPECT) stacked, the figure's height following the map's aspect."""
+    xmin, xmax, ymin, ymax = _extent(grid)
+    aspect = (xmax - xmin) / max(ymax - ymin, 1e-9)
+    if aspect <= WIDE_ASPECT:
+        return 12.0, 5.0, 2, 1
+    panel = float(np.clip(10.0 / aspect, 1.2, 5.0))  # a 10 in wide map panel, at equal scales
+    return 12.0, 2 * (panel + 0.9) + 0.4, 1, 2
+
+
 def cost_map_figure(path: Path, state) -> Path:
     maps = state.maps
-    fig, (ax_h, ax_c) = _figure(12, 5, ncols=2)
+    w, h, ncols, nrows = map_layout(maps.height)
+    fig, (ax_h, ax_c) = _figure(w, h, ncols=ncols, nrows=nrows)
+    shrink = 0.8 if nrows == 1 else 1.0
     # origin="lower": data[iy, ix] has y growing with the row, as the world's y axis
     im = ax_h.imshow(maps.height.data, origin="lower", extent=_extent(maps.height), cmap="terrain")
-    fig.colorbar(im, ax=ax_h, label="height (m)", shrink=0.8)
+    fig.colorbar(im, ax=ax_h, label="height (m)", shrink=shrink)
     ax_h.set_title("height map")
     cost = np.where(np.isfinite(maps.cost.data), maps.cost.data, np.nan)
     top = np.nanmax(cost) if np.isfinite(cost).any() else 1.0
@@ -73,7 +89,7 @@ def cost_map_figure(path: Path, state) -> Path:
     im = ax_c.imshow(
         cost, origin="lower", extent=_extent(maps.cost), cmap="magma_r", vmin=0.0, vmax=vmax
     )
-    fig.colorbar(im, ax=ax_c, label="foothold cost", shrink=0.8)
+    fig.colorbar(im, ax=ax_c, label="foothold cost", shrink=shrink)
     ax_c.set_title("foothold cost map")
     for ax in (ax_h, ax_c):
         _overlay(ax, state)
