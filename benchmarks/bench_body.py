@@ -33,6 +33,7 @@ from quadnav.planning.body.astar import AStarBodyPlanner
 from quadnav.planning.body.ompl_planner import OmplBodyPlanner
 from quadnav.robot.spec_file import load_robot_file
 from quadnav.world.world import WorldGenerator
+from tests.world.worlds_from_conf import GENTLE_FRACTAL
 
 
 def option(group: str, name: str, seed: int = 0):
@@ -43,7 +44,10 @@ def option(group: str, name: str, seed: int = 0):
 
 
 def world_maps(name: str):
-    world = build(option("world", name), WorldGenerator, "world").build()
+    cfg = option("world", name)
+    if name == "fractal":  # the gentle terrain these timings were first taken on
+        cfg = OmegaConf.merge(cfg, GENTLE_FRACTAL)
+    world = build(cfg, WorldGenerator, "world").build()
     height = build(option("heightmap", "trimesh"), HeightMapper, "heightmap").build(
         world, np.random.default_rng(0)
     )

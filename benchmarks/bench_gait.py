@@ -33,6 +33,7 @@ from quadnav.gait.crawl import CrawlGait  # noqa: E402
 from quadnav.gait.hand_plan import straight_crawl  # noqa: E402
 from quadnav.pipeline import motion_metrics  # noqa: E402
 from quadnav.robot.model import RobotModel  # noqa: E402
+from tests.world.worlds_from_conf import GENTLE_FRACTAL  # noqa: E402
 
 HAND_LINE = {"flat": None, "obstacle": 5.2, "fractal": None}
 
@@ -64,7 +65,8 @@ def main() -> None:
     _ = robot.reach  # sampled (or read from the cache) before the clock starts
     rows = []
     for name in args.worlds:
-        world, maps = world_and_maps(name, resolution=0.02)
+        pin = GENTLE_FRACTAL if name == "fractal" else {}  # the gentle terrain, as first timed
+        world, maps = world_and_maps(name, resolution=0.02, **pin)
         plan = footsteps(world, maps, robot, args.plan)
         if args.length is not None and args.plan == "hand":
             x0, y0, yaw = world.start

@@ -25,6 +25,7 @@ from quadnav.maps.scatter import build_scatter
 from quadnav.maps.trimesh_heightmap import TrimeshHeightMapper
 from quadnav.paths import CONF_DIR
 from quadnav.world.world import World, WorldGenerator
+from tests.world.worlds_from_conf import GENTLE_FRACTAL
 
 WORLDS = ("flat", "obstacle", "fractal", "ramp", "step", "mesh")
 
@@ -33,6 +34,8 @@ def load_world(name: str, seed: int = 0) -> World:
     cfg = OmegaConf.create(
         {"seed": seed, "world": OmegaConf.load(CONF_DIR / "world" / f"{name}.yaml")}
     )
+    if name == "fractal":  # the gentle terrain these timings were first taken on
+        cfg.world = OmegaConf.merge(cfg.world, GENTLE_FRACTAL)
     return build(cfg.world, WorldGenerator, "world").build()
 
 

@@ -21,6 +21,7 @@ from pathlib import Path
 
 from quadnav.config import compose
 from quadnav.pipeline import run
+from tests.world.worlds_from_conf import GENTLE_FRACTAL_OVERRIDES
 
 SIM_COLUMNS = (
     "sim_fell",
@@ -87,7 +88,10 @@ def main() -> None:
             print_row(name, row, MAP_COLUMNS)
         return
     for world in args.worlds:
-        row = run_one(out / f"sim_{world}", [f"world={world}", "robot=robosimian", "sim=pybullet"])
+        pin = list(GENTLE_FRACTAL_OVERRIDES) if world == "fractal" else []  # as first timed
+        row = run_one(
+            out / f"sim_{world}", [f"world={world}", *pin, "robot=robosimian", "sim=pybullet"]
+        )
         print_row(f"{world} sim=pybullet", row, SIM_COLUMNS)
 
 

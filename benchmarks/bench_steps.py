@@ -28,12 +28,15 @@ from quadnav.planning.body.base import BodyPlanner
 from quadnav.planning.steps.base import StepPlanner
 from quadnav.robot.model import RobotModel
 from quadnav.world.world import WorldGenerator
+from tests.world.worlds_from_conf import GENTLE_FRACTAL_OVERRIDES
 
 WORLDS = ("flat", "obstacle", "fractal")
 
 
 def inputs(world: str, overrides: list[str]):
-    cfg = compose([f"world={world}", *overrides])
+    # the gentle fractal terrain, as these timings were first taken
+    pin = GENTLE_FRACTAL_OVERRIDES if world == "fractal" else ()
+    cfg = compose([f"world={world}", *pin, *overrides])
     w = build(cfg.world, WorldGenerator, "world").build()
     robot = build(cfg.robot, RobotModel, "robot")
     height = build(cfg.heightmap, HeightMapper, "heightmap").build(
