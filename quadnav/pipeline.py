@@ -75,7 +75,7 @@ def build_components(cfg: DictConfig) -> Components:
     from quadnav.io.trace import TraceOptions  # (mcap and its kin load when a run ends)
 
     TraceOptions.from_cfg(cfg)  # checked with the stages, so a bad value fails before a run
-    return Components(
+    parts = Components(
         world=build(cfg.world, WorldGenerator, "world"),
         heightmap=build(cfg.heightmap, HeightMapper, "heightmap"),
         costmap=build(cfg.costmap, CostModel, "costmap"),
@@ -84,6 +84,10 @@ def build_components(cfg: DictConfig) -> Components:
         gait=build(cfg.gait, Gait, "gait"),
         sim=build(cfg.sim, Simulator, "sim"),
     )
+    region = getattr(parts.world, "region", None)
+    if region is not None:  # a map too large to allocate is refused now, not after the world
+        parts.heightmap.check_region(region)
+    return parts
 
 
 def choices_of(cfg: DictConfig) -> dict[str, str]:

@@ -18,6 +18,15 @@ BAD_INPUT = {
     "typo in a key": (["planner.body.dxx=0.1"], "dxx"),
     "wrong type": (["planner.body.dx=fail"], "planner.body.dx=fail"),
     "trace rate": (["trace.rate_hz=-5"], "trace.rate_hz=-5"),
+    "start in a box": (
+        ["world=obstacle", "world.start=[4.0,2.6,0]"],
+        "world.start=[4.0, 2.6, 0.0] lies inside the obstacle box_a",
+    ),
+    "resolution a word": (["heightmap.resolution=fine"], "heightmap.resolution='fine': must be"),
+    "resolution too fine": (
+        ["heightmap.resolution=0.0001"],
+        "heightmap.resolution=0.0001: a grid of 6e+09 cells over 10 x 6 m",
+    ),
 }
 
 
@@ -30,6 +39,16 @@ def test_bad_input_ends_with_one_line_naming_the_problem(tmp_path, case):
     assert len(lines) == 1, proc.stderr
     assert lines[0].startswith("quadnav: error:") and fragment in lines[0], lines[0]
     assert "Traceback" not in proc.stderr + proc.stdout
+
+
+def test_a_mesh_with_a_nan_vertex_is_refused_naming_world_path(tmp_path):
+    mesh = tmp_path / "holey.obj"
+    corners = "v 0 0 0\nv 4 0 0\nv 4 3 0\nv 0 3 0\nv 2 1.5 nan\n"
+    mesh.write_text(corners + "f 1 2 5\nf 2 3 5\nf 3 4 5\nf 4 1 5\nf 1 2 3\nf 1 3 4\n")
+    proc = run_cli("world=mesh", f"world.path={mesh}", f"hydra.run.dir={tmp_path / 'run'}")
+    lines = [line for line in proc.stderr.splitlines() if line.strip()]
+    assert proc.returncode == 2 and len(lines) == 1, proc.stderr
+    assert lines[0].startswith(f"quadnav: error: world.path={mesh}: 1 vertices with non-finite")
 
 
 @pytest.mark.slow

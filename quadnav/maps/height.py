@@ -6,8 +6,8 @@ from abc import ABC, abstractmethod
 
 import numpy as np
 
-from quadnav.errors import ConfigError
 from quadnav.maps.grid_map import GridMap
+from quadnav.validate import grid_cells, positive
 from quadnav.world.world import World
 
 
@@ -21,10 +21,20 @@ class HeightMapper(ABC):
     ``ConfigError`` for a resolution <= 0 and ``InputError`` for unusable sensor data.
     """
 
+    # the largest map a run may ask for (a 10 x 6 m region at 0.02 m is 150,801 cells): the
+    # maps that follow take about 100 bytes per cell, so this is about 2 GiB
+    MAX_CELLS = 20_000_000
+
     def __init__(self, resolution: float = 0.02) -> None:
-        if not (np.isfinite(resolution) and resolution > 0):
-            raise ConfigError(f"heightmap.resolution={resolution}: must be > 0 (metres per cell)")
-        self.resolution = float(resolution)
+        self.resolution = positive(resolution, "heightmap.resolution", "metres per cell")
+
+    def check_region(self, region: tuple[float, float, float, float]) -> int:
+        """The map's cell count over ``region``; ConfigError naming ``heightmap.resolution``
+        (with the size it would need) when it is too large to allocate."""
+        xmin, ymin, xmax, ymax = region
+        return grid_cells(
+            (xmax - xmin, ymax - ymin), self.resolution, "heightmap.resolution", self.MAX_CELLS
+        )
 
     @abstractmethod
     def build(self, world: World, rng: np.random.Generator | None = None) -> GridMap: ...

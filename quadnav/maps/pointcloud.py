@@ -180,7 +180,7 @@ class PointCloudHeightMapper(HeightMapper):
         source: str = "camera",
         path: str | None = None,
         nan_policy: str = "raise",
-        reduce: str = "percentile",
+        reduce: str = "max",
         percentile: float = 95.0,
         min_points: int = 1,
         max_hole_cells: int = 16,
@@ -252,6 +252,7 @@ class PointCloudHeightMapper(HeightMapper):
     # ---- the stage ------------------------------------------------------------------------
     def build(self, world: World, rng: np.random.Generator | None = None) -> GridMap:
         rng = rng if rng is not None else np.random.default_rng(self.seed)
+        self.check_region(world.region)  # before anything is allocated
         grid = GridMap.from_region(world.region, self.resolution, name="height")
         if self.source == "file":
             points, n_views = read_point_cloud(self.path, self.nan_policy), 0

@@ -27,6 +27,7 @@ class PybulletHeightMapper(HeightMapper):
         self.num_threads = int(num_threads)  # rayTestBatch threads; 0 = all cores
 
     def build(self, world: World, rng: np.random.Generator | None = None) -> GridMap:
+        self.check_region(world.region)  # before anything is allocated
         grid = GridMap.from_region(world.region, self.resolution, name="height")
         gx, gy = grid.mesh_xy()
         x, y = gx.ravel(), gy.ravel()

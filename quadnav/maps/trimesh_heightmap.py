@@ -62,6 +62,7 @@ class TrimeshHeightMapper(HeightMapper):
         self.backend = ""
 
     def build(self, world: World, rng: np.random.Generator | None = None) -> GridMap:
+        self.check_region(world.region)  # before anything is allocated
         grid = GridMap.from_region(world.region, self.resolution, name="height")
         mesh = world.combined_mesh()
         intersector = _embree_intersector(mesh)

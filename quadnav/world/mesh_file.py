@@ -37,15 +37,23 @@ def load_mesh(path: Path, key: str = "world.path") -> trimesh.Trimesh:
     if not path.is_file():
         raise InputError(f"{key}={path}: no such mesh file")
     try:
-        mesh = trimesh.load(path, force="mesh")
+        # process=False: trimesh's processing silently drops the faces of non-finite
+        # vertices, and the run would plan on the wrong terrain; the check below sees them
+        mesh = trimesh.load(path, force="mesh", process=False)
     except Exception as exc:
         raise InputError(
             f"{key}={path}: trimesh cannot read it ({type(exc).__name__}: {exc})"
         ) from exc
     if not isinstance(mesh, trimesh.Trimesh) or len(mesh.faces) == 0:
         raise InputError(f"{key}={path}: holds no triangles")
-    if not np.all(np.isfinite(mesh.vertices)):
-        raise InputError(f"{key}={path}: has non-finite vertex coordinates")
+    bad = ~np.all(np.isfinite(mesh.vertices), axis=1)
+    if bad.any():
+        raise InputError(
+            f"{key}={path}: {int(bad.sum())} vertices with non-finite (NaN or inf) coordinates, "
+            f"the first is vertex {int(np.flatnonzero(bad)[0]) + 1}"
+        )
+    mesh.merge_vertices()  # what processing would have done, now that the vertices are sound
+    mesh.remove_unreferenced_vertices()
     return mesh
 
 

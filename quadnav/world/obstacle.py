@@ -99,6 +99,23 @@ class ObstacleWorld(RegionWorldGenerator):
                 )
             self.boxes[str(key)] = (centre, size)  # type: ignore[assignment]
         self._placed: dict[tuple, dict[str, tuple[float, float]]] = {}
+        if self.layout == "fixed" and self.region is not None:
+            self._check_poses_clear(*self._poses(self.region))
+
+    def _check_poses_clear(self, start: Pose2, goal: Pose2) -> None:
+        """ConfigError when the start or goal stands inside a tall box (before any search)."""
+        for which, pose in (("start", start), ("goal", goal)):
+            for key, (centre, size) in self.boxes.items():
+                if size[2] <= self.walkable_height:
+                    continue  # a platform: the robot may stand on it
+                lo = np.subtract(centre, np.divide(size[:2], 2))
+                hi = np.add(centre, np.divide(size[:2], 2))
+                if np.all(lo <= pose[:2]) and np.all(pose[:2] <= hi):
+                    raise ConfigError(
+                        f"world.{which}={list(pose)} lies inside the obstacle {key} "
+                        f"(x {lo[0]:g}..{hi[0]:g}, y {lo[1]:g}..{hi[1]:g}, {size[2]:g} m tall); "
+                        f"move world.{which} out of it"
+                    )
 
     # ---- where the boxes stand ---------------------------------------------------------------
     def centres(self) -> dict[str, tuple[float, float]]:
