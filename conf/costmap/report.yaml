@@ -15,3 +15,6 @@ slope_weight: 1.0        # weight of the slope heuristic (per degree above max_s
 slope_difference_weight: 1.0   # weight of the cumulative slope-difference heuristic (per degree)
 step_weight: 0.0         # weight of the step-height heuristic (per metre above critical_step); 0 = off
 box_size: 0.2            # side of the final box average (metres)
+edge_step_m: 0.05        # a block face: two neighbouring cells whose heights differ by more than this (metres, > 0)
+edge_clearance_m: 0.08   # cells closer than this to a block face cost 1 (metres): the foot's radius plus a margin
+                         # (robosimian 0.05 + 0.03), so no foothold lets the foot's sphere clip the face; 0 = off

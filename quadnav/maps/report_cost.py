@@ -15,15 +15,23 @@ the width of the end effector (``foot_width``) three heuristics are computed:
   weight 0 by default.
 
 The weighted sum is normalised by its maximum (all zeros when the maximum is 0: a
-cost-free world), then averaged over a ``box_size`` square. Windows are the odd number of
-cells nearest to the width (at least 3). The result is NaN where the height is NaN; NaN
-cells are left out of every window.
+cost-free world), then averaged over a ``box_size`` square.
+
+Windows are the odd number of cells nearest to the width (at least 3). The result is NaN
+where the height is NaN; NaN cells are left out of every window.
+
+**Edge keep-out** (an addition): a foothold next to a block face lets the swinging foot's
+sphere cut into the face at lift-off or touch-down (the report's cost accepted footholds
+1-5 cm from a face: the box average dilutes the edge's cost). Cells within
+``edge_clearance_m`` of a face (two neighbouring cells whose heights differ by more than
+``edge_step_m``) cost 1, so the scatter list and the body planner keep the foot's centre at
+least a foot radius plus a margin away (robosimian: 0.05 + 0.03 m). 0 turns it off.
 """
 
 from __future__ import annotations
 
 import numpy as np
-from scipy.ndimage import maximum_filter, minimum_filter, uniform_filter
+from scipy.ndimage import distance_transform_edt, maximum_filter, minimum_filter, uniform_filter
 
 from quadnav.errors import ConfigError
 from quadnav.maps.cost import CostModel
@@ -125,6 +133,8 @@ class ReportCostModel(CostModel):
         slope_difference_weight: float = 1.0,
         step_weight: float = 0.0,
         box_size: float = 0.2,
+        edge_step_m: float = 0.05,
+        edge_clearance_m: float = 0.08,
     ) -> None:
         values = dict(
             a=a,
@@ -138,6 +148,8 @@ class ReportCostModel(CostModel):
             slope_difference_weight=slope_difference_weight,
             step_weight=step_weight,
             box_size=box_size,
+            edge_step_m=edge_step_m,
+            edge_clearance_m=edge_clearance_m,
         )
         for key, value in values.items():
             try:
@@ -147,7 +159,7 @@ class ReportCostModel(CostModel):
             if not np.isfinite(number):
                 raise ConfigError(f"costmap.{key}={value!r}: must be finite")
             values[key] = number
-        for key in ("a", "b", "grad_scale", "foot_width", "box_size"):
+        for key in ("a", "b", "grad_scale", "foot_width", "box_size", "edge_step_m"):
             if values[key] <= 0:
                 raise ConfigError(f"costmap.{key}={values[key]:g}: must be > 0")
         for key in (
@@ -156,6 +168,7 @@ class ReportCostModel(CostModel):
             "slope_weight",
             "slope_difference_weight",
             "step_weight",
+            "edge_clearance_m",
         ):
             if values[key] < 0:
                 raise ConfigError(f"costmap.{key}={values[key]:g}: must be >= 0")
@@ -247,4 +260,30 @@ class ReportCostModel(CostModel):
         # the box filter's running sums leave ~1e-17 where the window holds only zeros
         boxed = np.where(boxed < 1e-12, 0.0, boxed)
         cost = np.clip(np.where(known, boxed, np.nan), 0.0, 1.0)
+        if self.edge_clearance_m > 0:
+            cost[known & self.near_edge(height)] = 1.0
         return height.with_data(cost, name="cost")
+
+    def edge_cells(self, h: np.ndarray) -> np.ndarray:
+        """Cells on a block face: a 4-neighbour's height differs by more than ``edge_step_m``
+        (both cells of the pair; unknown neighbours are not faces)."""
+        edge = np.zeros(h.shape, dtype=bool)
+        with np.errstate(invalid="ignore"):
+            jump_x = np.abs(np.diff(h, axis=1)) > self.edge_step_m  # NaN compares False
+            jump_y = np.abs(np.diff(h, axis=0)) > self.edge_step_m
+        edge[:, :-1] |= jump_x
+        edge[:, 1:] |= jump_x
+        edge[:-1, :] |= jump_y
+        edge[1:, :] |= jump_y
+        return edge
+
+    def near_edge(self, height: GridMap) -> np.ndarray:
+        """Cells whose centre is closer than ``edge_clearance_m`` to a block face. An edge
+        cell's centre lies half a cell from the face, so the distance to the face is the
+        distance to the nearest edge cell's centre plus half a cell."""
+        edge = self.edge_cells(np.asarray(height.data, dtype=np.float64))
+        if not edge.any():
+            return edge
+        res = height.resolution
+        dist = distance_transform_edt(~edge, sampling=res)  # to the nearest edge cell's centre
+        return dist + 0.5 * res < self.edge_clearance_m

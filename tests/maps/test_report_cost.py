@@ -120,16 +120,13 @@ def test_cost_is_nan_exactly_where_the_height_is_nan():
 
 def test_step_height_heuristic_switches_on_by_its_weight():
     height, grad = terrain_maps("step", step_height=0.1)
-    only_step = ReportCostModel(
-        slope_weight=0.0, slope_difference_weight=0.0, step_weight=1.0, critical_step=0.05
-    )
+    only = dict(slope_weight=0.0, slope_difference_weight=0.0, edge_clearance_m=0.0)
+    only_step = ReportCostModel(**only, step_weight=1.0, critical_step=0.05)
     # 1 on the two columns whose window holds the edge, spread over the 5-cell box: 0.4
     assert only_step.build(height, grad).data.max() == pytest.approx(0.4)
-    below = ReportCostModel(
-        slope_weight=0.0, slope_difference_weight=0.0, step_weight=1.0, critical_step=0.2
-    )
+    below = ReportCostModel(**only, step_weight=1.0, critical_step=0.2)
     assert np.array_equal(below.build(height, grad).data, np.zeros(height.shape))
-    off = ReportCostModel(slope_weight=0.0, slope_difference_weight=0.0, step_weight=0.0)
+    off = ReportCostModel(**only, step_weight=0.0)
     assert np.array_equal(off.build(height, grad).data, np.zeros(height.shape))
     parts = ReportCostModel().heuristics(height, grad)
     assert parts["step"].max() == pytest.approx(0.05)  # range 0.1 minus critical 0.05
@@ -144,8 +141,31 @@ def test_step_height_heuristic_switches_on_by_its_weight():
         ({"max_slope_deg": 50.0, "edge_slope_deg": 40.0}, "costmap.edge_slope_deg"),
         ({"a": float("nan")}, "costmap.a"),
         ({"b": "big"}, "costmap.b"),
+        ({"edge_step_m": 0.0}, "costmap.edge_step_m"),
+        ({"edge_clearance_m": -0.1}, "costmap.edge_clearance_m"),
     ],
 )
 def test_bad_cost_parameters_name_the_key(kwargs, key):
     with pytest.raises(ConfigError, match=key.replace(".", r"\.")):
         ReportCostModel(**kwargs)
+
+
+def test_cells_near_a_block_face_cost_1_and_the_rest_is_the_reports():
+    """A 0.1 m step at x = 2.01 m (between the cells at 2.00 and 2.02): every cell whose
+    centre is closer than edge_clearance_m = 0.08 m to the face costs 1 (x 1.94 .. 2.08),
+    the cells further out keep the report's cost, and the scatter list has no foothold
+    there; edge_clearance_m=0 is the report's cost map exactly."""
+    from quadnav.maps.scatter import build_scatter
+
+    height = GridMap.from_region((0.0, 0.0, 4.0, 1.0), 0.02, name="height")
+    gx, _ = height.mesh_xy()
+    height = height.with_data(np.where(gx > 2.01, 0.1, 0.0))
+    grad = gradient_map(height)
+    cost = ReportCostModel().build(height, grad).data
+    report = ReportCostModel(edge_clearance_m=0.0).build(height, grad).data
+    face = np.abs(gx - 2.01)
+    assert np.all(cost[face < 0.08 - 1e-9] == 1.0)
+    assert np.array_equal(cost[face > 0.08 + 1e-9], report[face > 0.08 + 1e-9])
+    assert report[face < 0.02].max() < 0.9  # the report's cost let a foot stand 1 cm from it
+    scatter = build_scatter(height, height.with_data(cost, name="cost"), 0.1, 0.9)
+    assert np.abs(scatter.xy[:, 0] - 2.01).min() >= 0.08

@@ -34,7 +34,9 @@ lattice. Then:
 
 A state is untraversable (foot cost ``inf``) when a foot is outside the map or over an
 unknown (NaN) cost cell, a foot's cost is above ``cost_threshold`` (both the report), or a
-relief rule above refuses it.
+relief rule above refuses it. *(Addition)* with ``foot_slack_m`` a foot's cost is the
+cheapest cost within that distance (``slack_cost``): the step planner places feet, the
+base-state feet only say where.
 
 ``cost`` is the vectorised form (any array shapes, one ``value_at`` call for all feet),
 ``cost_one`` the scalar form for per-state callbacks (OMPL's validity checker), 10x faster
@@ -49,8 +51,10 @@ import time
 from dataclasses import dataclass
 
 import numpy as np
+from scipy.ndimage import minimum_filter
 
 from quadnav.errors import ConfigError, InputError, StageFailure
+from quadnav.maps.grid_map import GridMap
 from quadnav.maps.lattice_sampler import LatticeSampler, nan_outside
 from quadnav.maps.terrain import TerrainMaps
 
@@ -82,6 +86,7 @@ class StateCostConfig:
     w_y: float = 1.0
     w_yaw: float = 1.0
     cost_threshold: float = 0.9  # a foot over a cost above this is untraversable
+    foot_slack_m: float = 0.1  # a foot's cost: the cheapest cost within this of it (0: at it)
     max_height_spread_m: float | None = None  # feet's absolute height range limit (None: off)
     body_clearance_m: float | None = 0.3  # ground rise above the foot plane limit (None: off)
     max_leg_offset_m: float | None = 0.15  # reach test: a limb's vertical offset limit (None: off)
@@ -95,6 +100,7 @@ class StateCostConfig:
         for key in ("w_x", "w_y", "w_yaw"):
             check_number(key, getattr(self, key), "metric weight", strict=False)
         check_number("cost_threshold", self.cost_threshold, "normalised cost", strict=False)
+        check_number("foot_slack_m", self.foot_slack_m, "metres", strict=False)
         if self.max_height_spread_m is not None:
             check_number("max_height_spread_m", self.max_height_spread_m, "metres")
         if self.body_clearance_m is not None:
@@ -127,6 +133,7 @@ class StateCostConfig:
             torso_tilt_deg=self.torso_tilt_deg,
             w_side_slope=self.w_side_slope,
             w_roughness=self.w_roughness,
+            foot_slack_m=self.foot_slack_m,
         )
 
 
@@ -138,6 +145,24 @@ def _combine(op, arrays: list[np.ndarray]) -> np.ndarray:
     for a in arrays[2:]:
         op(out, a, out=out)
     return out
+
+
+def slack_cost(cost: GridMap, slack_m: float) -> GridMap:
+    """The cost map with each cell the cheapest known cost within ``slack_m`` (a square of
+    that half-width; NaN where the whole square is unknown); the map itself for 0.
+
+    The step planner puts each foot on the cheapest foothold near its base-state place
+    (its successor radius is ~0.3 m), so a torso state whose foot falls in the 0.16 m
+    keep-out band along a block face (the cost model's ``edge_clearance_m``) is not
+    blocked: without the slack, every lattice row of torso states crossing a step puts a
+    foot in the band, and the route turns 22.5 degrees to straddle it."""
+    n = int(round(float(slack_m) / cost.resolution))
+    if n < 1:
+        return cost
+    data = np.asarray(cost.data, dtype=np.float64)
+    known = np.isfinite(data)
+    low = minimum_filter(np.where(known, data, np.inf), size=2 * n + 1, mode="nearest")
+    return cost.with_data(np.where(np.isfinite(low), low, np.nan))
 
 
 def _dot(weights: list[float], arrays: list) -> np.ndarray:
@@ -167,12 +192,13 @@ class Traversability:
         torso_tilt_deg: float = 15.0,
         w_side_slope: float = 0.0,
         w_roughness: float = 0.0,
+        foot_slack_m: float = 0.0,
     ) -> None:
         base = np.asarray(base_state, dtype=np.float64)
         if base.shape != (4, 2) or not np.all(np.isfinite(base)):
             raise InputError(f"base_state must be a finite (4, 2) array, got shape {base.shape}")
         self.base = base
-        self.cost_map = maps.cost
+        self.cost_map = slack_cost(maps.cost, foot_slack_m)
         self.height_map = maps.height
         self.cost_threshold = float(cost_threshold)
         self.max_spread = None if max_height_spread_m is None else float(max_height_spread_m)

@@ -13,12 +13,11 @@ from quadnav.config import build
 from quadnav.errors import ConfigError, StageFailure
 from quadnav.paths import CONF_DIR
 from quadnav.planning.body.base import BodyPlanner
-from quadnav.planning.body.ompl_planner import OmplBodyPlanner
-from quadnav.planning.body.traversability import Traversability
+from quadnav.planning.body.ompl_planner import OmplBodyPlanner, OmplBodyPlannerConfig
 
 
 def assert_valid(maps, path, start, goal):
-    trav = Traversability(maps, BASE, 0.9, 0.3, 0.3)
+    trav = OmplBodyPlannerConfig().traversability(maps, BASE)  # the planner's own test
     p = path.poses
     assert np.all(np.isfinite(trav.cost(p[:, 0], p[:, 1], p[:, 2])))
     np.testing.assert_allclose(p[0], start, atol=1e-9)

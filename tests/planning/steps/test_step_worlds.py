@@ -161,8 +161,10 @@ def empty_support_regions(inputs: Inputs, plan) -> int:
 def test_every_step_leaves_the_crawl_a_torso_position():
     """On this rough world the report's planner (w_shift=0) picks landings no torso position
     serves, and the crawl's IK then fails for a step or two (373 IK failures); with the
-    shift check (the default) every step's support region is non-empty."""
-    inputs = Inputs("fractal", "seed=1", *GENTLE_FRACTAL_OVERRIDES)
+    shift check (the default) every step's support region is non-empty. (The body path of
+    a body planner without the turning cost, whose heading wiggles: the smoother default
+    route leaves the report's planner no such landing on this world.)"""
+    inputs = Inputs("fractal", "seed=1", *GENTLE_FRACTAL_OVERRIDES, "planner.body.w_turn=0")
     plan = inputs.plan()
     assert empty_support_regions(inputs, plan) == 0
     cfg = inputs.cfg.planner.steps.copy()
