@@ -34,6 +34,24 @@ trace:
                      # null = every control tick (100 Hz: ~58 MB for a flat run, 20 Hz: about a fifth)
 
 hydra:
+  help:  # `quadnav --help`: what the app does first, then Hydra's groups and the config
+    header: |
+      quadnav: plan and walk a quadruped (robosimian by default) across a world. One run:
+      height map -> foothold cost map -> body path (A* over x, y, yaw) -> footstep plan (A*)
+      -> crawl gait with full-body IK and collision checks -> optional physics replay,
+      written to a run directory (maps/*.pkl, plan.pkl, trace.mcap, figures/, result.json).
+
+        quadnav                                    the flat world, every default
+        quadnav world=blocks robot=laikago         pick an option per group (below)
+        quadnav -m world=flat,fractal 'seed=range(5)'   a sweep (one run directory per job)
+        quadnav experiment=terrain_suite           the headline table (results/terrain_suite.md)
+        quadnav-report DIR --by world              one table over many runs (CSV + Markdown)
+
+      Exit codes: 0 a clean walk (status ok) or a run stopped by stop_after; 1 a run or a
+      sweep job that did not succeed (its status says why: no_step_plan, ik_failure ...);
+      2 bad input (one line naming the key); 3 a missing Python package.
+    footer: |
+      Statuses, outputs and experiments: results/README.md. Worlds: worlds/README.md.
   job:
     name: quadnav  # the app's name in --help and its log file (quadnav.log), not the module's
     chdir: false

@@ -131,3 +131,12 @@ def test_pybullet_prints_no_banner(tmp_path):
     assert proc.returncode == 0, proc.stderr
     assert "build time" not in proc.stdout + proc.stderr
     assert proc.stdout.strip().startswith("quadnav: step: stopped")
+
+
+def test_help_starts_with_what_the_app_does_and_its_exit_codes():
+    proc = run_cli("--help", timeout=60)
+    assert proc.returncode == 0
+    head = proc.stdout.split("== Configuration groups ==")[0]
+    assert head.startswith("quadnav: plan and walk a quadruped")
+    assert "quadnav-report" in head and "Exit codes: 0" in head and "3 a missing" in head
+    assert "world: blocks, cinder_blocks, flat" in proc.stdout  # then Hydra's groups
