@@ -28,6 +28,10 @@ goal_tolerance_m: 0.2
 # stop the pipeline after a stage: world, robot, maps, body, steps, motion, sim (null = all)
 stop_after: null
 
+# plan.pkl holds the body path and the footsteps; true adds the whole motion (every tick:
+# ~13 MB per 5 minutes of walking; the trace has it at trace.rate_hz either way)
+save_motion: false
+
 # the MCAP trace (trace.mcap)
 trace:
   rate_hz: 20        # the per-tick topics (/tf, joints, feet, metrics, /sim/...) at this rate (Hz);

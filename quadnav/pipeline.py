@@ -322,7 +322,7 @@ def _finish(cfg: DictConfig, state: RunState, row: dict, out_dir: Path, complete
     from quadnav.io.trace import write_trace
 
     writers = (
-        ("plan.pkl", lambda: _write_plan(state, out_dir)),
+        ("plan.pkl", lambda: _write_plan(state, out_dir, bool(cfg.get("save_motion")))),
         ("trace.mcap", lambda: write_trace(out_dir / "trace.mcap", cfg, state)),
         ("figures", lambda: write_figures(out_dir / "figures", state)),
     )
@@ -337,8 +337,16 @@ def _finish(cfg: DictConfig, state: RunState, row: dict, out_dir: Path, complete
     write_result(out_dir, row, complete=complete)
 
 
-def _write_plan(state: RunState, out_dir: Path) -> None:
+def _write_plan(state: RunState, out_dir: Path, with_motion: bool) -> None:
+    """The body path and the footsteps (a few kB), and the motion only when ``save_motion``.
+
+    The motion is what the deterministic crawl makes of the footsteps: the trace holds it at
+    ``trace.rate_hz``, and ``CrawlGait.run`` rebuilds it tick for tick. Pickled whole, it is
+    about 13 MB per 5 minutes of walking, most of a run directory.
+    """
     if state.body_path is None:
         return
-    plan = {"body_path": state.body_path, "footsteps": state.footsteps, "motion": state.motion}
+    plan = {"body_path": state.body_path, "footsteps": state.footsteps}
+    if with_motion:
+        plan["motion"] = state.motion
     pickles.dump(plan, out_dir / "plan.pkl", kind="plan")

@@ -12,7 +12,9 @@ from quadnav.io import pickles
 
 @pytest.mark.slow
 def test_pipeline_runs_the_crawl_and_writes_its_metrics(cfg_factory, tmp_path):
-    cfg = cfg_factory("world=flat", "world.goal=[2.2,3.0,0.0]", "gait.cspace_planner=none")
+    cfg = cfg_factory(
+        "world=flat", "world.goal=[2.2,3.0,0.0]", "gait.cspace_planner=none", "save_motion=true"
+    )
     row = pipeline.run(cfg, tmp_path / "run", skip_complete=False)
     assert row["status"] == "ok", row.get("message")
     assert row["ik_failures"] == 0
@@ -27,3 +29,9 @@ def test_pipeline_runs_the_crawl_and_writes_its_metrics(cfg_factory, tmp_path):
     motion = plan["motion"]
     assert motion.n_ticks == row["n_ticks"]
     assert motion.joint_names
+    # without save_motion (the default) plan.pkl is the plan alone: a few kB
+    cfg = cfg_factory("world=flat", "world.goal=[2.2,3.0,0.0]", "gait.cspace_planner=none")
+    pipeline.run(cfg, tmp_path / "lean", skip_complete=False)
+    lean = pickles.load(tmp_path / "lean" / "plan.pkl")
+    assert set(lean) == {"body_path", "footsteps"}
+    assert (tmp_path / "lean" / "plan.pkl").stat().st_size < 200_000
