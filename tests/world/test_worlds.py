@@ -155,3 +155,15 @@ def test_a_start_outside_the_region_fails_before_any_mesh_is_made():
     message = r"world\.start=\[-1, 3, \.\.\.\] lies outside world\.region"
     with pytest.raises(ConfigError, match=message):
         world_generator("flat", start=[-1.0, 3.0, 0.0])
+
+
+@pytest.mark.parametrize("name", ["blocks", "terraces", "fractal", "cinder_blocks"])
+def test_the_report_like_worlds_build_fast(name):
+    import time
+
+    world_generator(name, seed=1).build()  # imports and caches warm
+    t0 = time.perf_counter()
+    world = world_generator(name, seed=2).build()
+    assert time.perf_counter() - t0 < 1.0  # typically 0.02-0.3 s; generous on a shared machine
+    dx, dy = world.goal[0] - world.start[0], world.goal[1] - world.start[1]
+    assert np.hypot(dx, dy) >= 7.0
