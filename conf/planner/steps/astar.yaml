@@ -31,6 +31,11 @@ w_shift: .inf            # a move the crawl cannot shift the torso for (no point
                          # shrunk by the robot's support_margin, in all five range circles) costs this; .inf
                          # forbids it, 0 turns the check off (the report)
 shift_reach_margin_m: 0.03 # that point must lie this far inside every range circle (metres): slack for the IK
+shift_3d: true           # 3-D reach in that check: each range circle shrunk by its foot's height above the plane of the
+                         # five feet (reach_model.effective_range_radius, the robot's vertical_range), as the gait does;
+                         # false = circles at nominal height on flat ground (a foot 0.25 m below the others still fits)
+shift_max_tilt_rad: 0.35 # the torso tilts this far towards the plane of its feet (radians, [0, pi/2)): the rest of the
+                         # plane's tilt counts as vertical offset; keep it equal to gait.rotation.max_tilt_rad
 max_start_snap_m: 0.2    # the start's base-state feet must have a foothold this close (metres)
 max_expansions: 20000    # expansion budget; then status no_step_plan
 max_time_s: 5.0          # wall-clock budget of one plan (seconds); then status no_step_plan

@@ -16,7 +16,9 @@ What the search does, and where it departs from the report (each departure has a
   the crawl gait can shift the torso for it, i.e. some point of the staying feet's
   triangle, shrunk by the robot's ``support_margin``, lies in all five range circles at
   the heading the gait will take (``validity.torso_can_shift``; the region
-  ``gait.support_region.torso_target`` takes the centroid of). Without it the search can
+  ``gait.support_region.torso_target`` takes the centroid of), with each circle shrunk by
+  its foot's vertical offset from the plane of the feet (``shift_3d``, the same 3-D reach
+  as the gait's: ``reach_model.effective_range_radius``). Without it the search can
   pick a landing no torso position serves, the gait falls back to a target out of some
   limb's range, and the IK fails for a step or two (373 IK failures on
   ``world=fractal seed=1``, 0 with it). A finite ``w_shift`` makes such a move cost that
@@ -109,6 +111,8 @@ class AStarStepPlannerConfig:
     max_height_diff_m: float = 0.3
     w_shift: float = math.inf
     shift_reach_margin_m: float = 0.03
+    shift_3d: bool = True
+    shift_max_tilt_rad: float = 0.35
     max_start_snap_m: float = 0.2
     max_expansions: int = 20000
     max_time_s: float = 5.0
@@ -182,6 +186,12 @@ class AStarStepPlanner(StepPlanner):
         ):
             v = getattr(c, key)
             need(key, isinstance(v, int | float) and math.isfinite(v) and v >= 0, "must be >= 0")
+        t = c.shift_max_tilt_rad
+        need(
+            "shift_max_tilt_rad",
+            isinstance(t, int | float) and 0 <= t < math.pi / 2,
+            "must be in [0, pi/2) (radians; the gait's rotation.max_tilt_rad)",
+        )
         w = c.w_shift
         need(
             "w_shift",
@@ -267,6 +277,9 @@ class AStarStepPlanner(StepPlanner):
         range_r = np.asarray(reach.range_radius, dtype=np.float64)
         base_c = (base - base.mean(axis=0)).tolist()  # the base state about its centre
         shift_margin = float(robot.support_margin)
+        # 3-D reach in the shift check: circles shrunk by each foot's vertical offset
+        shift_vrange = float(robot.vertical_range) if c.shift_3d else None
+        xyz = scatter.xyz
         radius = (
             [float(c.successor_radius)] * 4
             if c.successor_radius is not None
@@ -410,7 +423,16 @@ class AStarStepPlanner(StepPlanner):
                 ddx, ddy = cxy[:, 0] - fx, cxy[:, 1] - fy
                 kyaw = np.arctan2(k_sin + ax * ddy - ay * ddx, k_cos + ax * ddx + ay * ddy)
                 ok = torso_can_shift(
-                    feet, leg, cxy, kyaw, base, range_r, shift_margin, c.shift_reach_margin_m
+                    xyz[feet_idx] if shift_vrange else feet,
+                    leg,
+                    xyz[cand] if shift_vrange else cxy,
+                    kyaw,
+                    base,
+                    range_r,
+                    shift_margin,
+                    c.shift_reach_margin_m,
+                    shift_vrange,
+                    c.shift_max_tilt_rad,
                 )
                 if math.isinf(c.w_shift):
                     if not ok.any():

@@ -15,9 +15,12 @@ A stance is valid when
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from quadnav.planning.steps.stability import triangle_margin
+from quadnav.robot.reach_model import effective_range_radius
 
 # limb indices (limb - 1): FL=0, FR=1, BR=2, BL=3
 _LEFT_RIGHT = ((0, 1), (3, 2))  # front segment, back segment
@@ -166,6 +169,34 @@ def triangle_samples(tri_xy: np.ndarray, margin: float) -> np.ndarray:
     return pts[triangle_margin(pts, t) >= margin]
 
 
+def plane_offsets_moved(feet_xyz: np.ndarray, cand_xyz: np.ndarray, max_tilt: float) -> np.ndarray:
+    """``(n, 5)``: the heights of the four feet ``feet_xyz`` ``(4, 3)`` and of each landing
+    ``cand_xyz`` ``(n, 3)`` above the least-squares plane through those five points, its
+    tilt clipped to ``max_tilt`` (rad): what is left for the limbs once the torso has tilted
+    as far as it may towards the plane of its feet. The same numbers as the gait's
+    ``support_region.plane_offsets`` on the five points, one landing per row: the plane's
+    sums are the four fixed feet's plus the landing's, so a 2x2 solve per row."""
+    f = np.asarray(feet_xyz, dtype=np.float64)[:, :3]
+    c = np.asarray(cand_xyz, dtype=np.float64)[:, :3].T  # (3, n)
+    # the step planner's inner loop: the four fixed feet's sums once, the landing's added
+    # per row, in few numpy calls (each costs more than its arithmetic at n ~ 20)
+    mean = (f.sum(axis=0)[:, None] + c) / 5.0  # (3, n)
+    second = (f.T @ f)[:, :, None] + c[:, None, :] * c[None, :, :]  # (3, 3, n): sum p p^T
+    v = second - 5.0 * mean[:, None, :] * mean[None, :, :]  # centred second moments
+    vxx, vyy, vxy, vxz, vyz = v[0, 0], v[1, 1], v[0, 1], v[0, 2], v[1, 2]
+    det = vxx * vyy - vxy * vxy
+    inv = (det > 1e-12) / np.maximum(det, 1e-12)  # five points on a line: no plane (0)
+    gx, gy = (vyy * vxz - vxy * vyz) * inv, (vxx * vyz - vxy * vxz) * inv
+    clip = np.minimum(1.0, math.tan(max_tilt) / np.maximum(np.hypot(gx, gy), 1e-300))
+    gx, gy = gx * clip, gy * clip
+    out = np.empty((c.shape[1], 5))
+    d = f[:, :, None] - mean[None, :, :]  # (4 feet, 3, n): the fixed feet from the centroid
+    out[:, :4] = (d[:, 2] - gx * d[:, 0] - gy * d[:, 1]).T
+    e = c - mean  # the landing
+    out[:, 4] = e[2] - gx * e[0] - gy * e[1]
+    return out
+
+
 def torso_can_shift(
     feet_xy: np.ndarray,
     leg: int,
@@ -175,20 +206,31 @@ def torso_can_shift(
     range_radius: np.ndarray,
     margin: float,
     reach_margin: float = 0.0,
+    vertical_range: float | None = None,
+    max_tilt: float = 0.0,
 ) -> np.ndarray:
     """``(n,)``: whether the crawl gait can place the torso for limb ``leg`` moving from
-    ``feet_xy`` ``(4, 2)`` to each ``cand_xy``: some point at least ``margin`` inside the
-    triangle of the three feet that stay lies in all five range circles (the four feet now
-    and the landing, each centred on the foot minus its base-state offset turned to the
-    torso heading ``yaw`` (n,); ``quadnav.gait.support_region.torso_target``'s region).
-    ``reach_margin`` shrinks the circles: the point must be that far inside every limb's
-    range, not on its rim, so the IK keeps some slack. Tested on a grid of points of the
-    triangle, so a region smaller than the grid's spacing (1/12 of the triangle) can be
-    missed: the rule errs towards rejecting."""
-    f = np.asarray(feet_xy, dtype=np.float64)[:, :2]
-    c = np.asarray(cand_xy, dtype=np.float64)[:, :2]
+    ``feet_xy`` ``(4, 2|3)`` to each ``cand_xy`` ``(n, 2|3)``: some point at least ``margin``
+    inside the triangle of the three feet that stay lies in all five range circles (the
+    four feet now and the landing, each centred on the foot minus its base-state offset
+    turned to the torso heading ``yaw`` (n,); ``quadnav.gait.support_region.torso_target``'s
+    region). ``reach_margin`` shrinks the circles: the point must be that far inside every
+    limb's range, not on its rim, so the IK keeps some slack.
+
+    **3-D reach**: with ``vertical_range`` (``RobotSpec.vertical_range``) and feet and
+    landings given with their heights (x, y, z), each circle is first shrunk to the radius
+    its limb has at its foot's vertical offset (``reach_model.effective_range_radius``),
+    the offset being the foot's height above the plane of the five points with its tilt
+    clipped to ``max_tilt`` (rad; the gait's ``rotation.max_tilt_rad``: the torso tilts
+    that far towards its feet), as the gait's ``torso_target`` does. A 0.30 m circle sampled
+    at nominal height on flat ground otherwise says yes to a foot 0.25 m below the others.
+
+    Tested on a grid of points of the triangle, so a region smaller than the grid's spacing
+    (1/12 of the triangle) can be missed: the rule errs towards rejecting."""
+    f = np.asarray(feet_xy, dtype=np.float64)
+    c = np.asarray(cand_xy, dtype=np.float64)
     i = leg - 1
-    pts = triangle_samples(f[[k for k in range(4) if k != i]], margin)
+    pts = triangle_samples(f[[k for k in range(4) if k != i], :2], margin)
     if len(pts) == 0:
         return np.zeros(len(c), dtype=bool)
     base = np.asarray(base_state, dtype=np.float64)
@@ -199,7 +241,11 @@ def torso_can_shift(
     fy = np.concatenate([np.broadcast_to(f[:, 1], (len(c), 4)), c[:, 1:2]], axis=1)
     bx, by = base[limbs, 0], base[limbs, 1]
     cx, cy = fx - (cs * bx - sn * by), fy - (sn * bx + cs * by)
-    r2 = np.maximum(np.asarray(range_radius, dtype=np.float64)[limbs] - reach_margin, 0.0) ** 2
+    radius = np.asarray(range_radius, dtype=np.float64)[limbs]
+    if vertical_range is not None and f.shape[1] >= 3 and c.shape[1] >= 3:
+        dz = plane_offsets_moved(f, c, max_tilt)  # (n, 5)
+        radius = effective_range_radius(radius, dz, vertical_range)
+    r2 = np.maximum(radius - reach_margin, 0.0) ** 2
     dx = pts[:, 0, None, None] - cx  # (k, n, 5)
     dy = pts[:, 1, None, None] - cy
     return ((dx * dx + dy * dy) <= r2).all(axis=2).any(axis=0)

@@ -101,7 +101,9 @@ def test_report_shift_settles_at_eight_fifths_dl(flat, robot, reach):
 
 def test_no_foothold_above_the_cost_threshold(robot, reach):
     maps = flat_maps(obstacle=(1.6, 0.5, 1.8, 0.7))  # a 0.2 m box on the left feet's line
-    plan = AStarStepPlanner().plan(maps, straight_path(), robot, reach, (0, 0, 0), (4, 0, 0))
+    # (~4800 expansions: the wall-clock budget must not decide this test on a loaded machine)
+    planner = AStarStepPlanner(max_time_s=60.0)
+    plan = planner.plan(maps, straight_path(), robot, reach, (0, 0, 0), (4, 0, 0))
     xy = all_stances(plan)[..., :2].reshape(-1, 2)
     cost = maps.cost.value_at(xy[:, 0], xy[:, 1])
     ix, iy = maps.cost.world_to_cell(xy[:, 0], xy[:, 1])
@@ -127,12 +129,17 @@ def box_beside_costly_ground() -> TerrainMaps:
 def test_a_foothold_out_of_a_legs_vertical_reach_is_rejected(robot, reach):
     # the cost map alone would put the left feet on the cheap box top, not the costly ground
     maps = box_beside_costly_ground()
-    anywhere = AStarStepPlanner(max_height_diff_m=10.0).plan(
+    anywhere = AStarStepPlanner(max_height_diff_m=10.0, shift_3d=False).plan(
         maps, straight_path(), robot, reach, (0, 0, 0), (4, 0, 0)
     )
     assert np.any(all_stances(anywhere)[..., 2] > 0.4)
     plan = AStarStepPlanner().plan(maps, straight_path(), robot, reach, (0, 0, 0), (4, 0, 0))
     assert np.all(all_stances(plan)[..., 2] < 0.3)
+    # the 3-D reach of the torso-shift check alone keeps them off too (0.5 m up)
+    reach3d = AStarStepPlanner(max_height_diff_m=10.0).plan(
+        maps, straight_path(), robot, reach, (0, 0, 0), (4, 0, 0)
+    )
+    assert np.all(all_stances(reach3d)[..., 2] < 0.3)
 
 
 def test_unreachable_goal_ends_with_no_step_plan_inside_the_budget(robot, reach):

@@ -148,3 +148,65 @@ def test_mean_rate_to_go_of_a_path_with_a_costly_end():
     assert at[0.0] == pytest.approx((0.29 + 0.055 + 1.0) / 4.0)
     assert at[2.0] == pytest.approx((0.09 + 0.055 + 1.0) / 2.0)
     assert at[3.5] == pytest.approx(1.0) and at[4.0] == pytest.approx(1.0)
+
+
+def test_torso_can_shift_refuses_a_move_out_of_3d_reach():
+    """A square stance on flat ground, the back-right foot landing 0.2 m further back and
+    0.3 m below the others (a foot far below): the 2-D check (circles at nominal height)
+    accepts it. In 3-D the torso tilts at most 0.35 rad towards the plane of the five feet,
+    the landing stays 0.16 m below that plane and the lifted foot's old place 0.13 m above,
+    and their circles shrink (r sqrt(1 - (dz / 0.25)^2): 0.30 -> 0.23 and 0.26 m) until no
+    torso point of the support triangle lies in all five. The same landing 0.1 m below the
+    others passes both."""
+    from quadnav.planning.steps.validity import plane_offsets_moved, torso_can_shift
+    from quadnav.robot.reach_model import effective_range_radius
+
+    base = np.array(BASE)
+    radii, margin, vrange = np.full(4, 0.3), 0.05, 0.25
+    feet = np.column_stack([base, np.zeros(4)])
+    land = np.array([[-0.87, -0.61, -0.3], [-0.87, -0.61, -0.1]])
+    yaw = np.zeros(2)
+    flat2d = torso_can_shift(feet[:, :2], 3, land[:, :2], yaw, base, radii, margin, 0.03)
+    in3d = torso_can_shift(feet, 3, land, yaw, base, radii, margin, 0.03, vrange, 0.35)
+    assert flat2d.tolist() == [True, True]
+    assert in3d.tolist() == [False, True]
+    dz = plane_offsets_moved(feet, land[:1], 0.35)[0]
+    np.testing.assert_allclose(dz[[2, 4]], [0.129, -0.156], atol=2e-3)
+    shrunk = effective_range_radius(radii[[0, 1, 2, 3, 2]], dz, vrange)
+    np.testing.assert_allclose(shrunk[[2, 4]], [0.257, 0.234], atol=2e-3)
+
+
+def test_torso_can_shift_in_3d_agrees_with_the_gaits_support_region():
+    """As the 2-D agreement test, on feet up to ~0.2 m off level: the gait's torso_target
+    with the same 3-D circles (its plane_offsets of the five feet, the same tilt bound and
+    vertical range) is non-empty wherever the check says yes."""
+    import inspect
+
+    from quadnav.gait import support_region
+    from quadnav.planning.steps.validity import torso_can_shift
+
+    if "vertical_offset" not in inspect.signature(support_region.torso_target).parameters:
+        pytest.skip("the gait's torso_target has no 3-D circles yet")
+    rng = np.random.default_rng(5)
+    base = np.array([[0.67, 0.61], [0.67, -0.61], [-0.67, -0.61], [-0.67, 0.61]])
+    radii, margin, vrange, tilt = np.full(4, 0.3), 0.05, 0.25, 0.35
+    said, region = [], []
+    for _ in range(300):
+        feet = np.column_stack([base + rng.normal(0.0, 0.08, (4, 2)), rng.normal(0, 0.1, 4)])
+        leg = int(rng.integers(1, 5))
+        land = feet[leg - 1] + np.append(rng.normal(0.0, 0.2, 2), rng.normal(0.0, 0.15))
+        after = feet.copy()
+        after[leg - 1] = land
+        _, yaw = support_region.fit_torso_xy_yaw(after[:, :2], base)
+        ok = torso_can_shift(
+            feet, leg, land[None], np.array([yaw]), base, radii, margin, 0.0, vrange, tilt
+        )[0]
+        dz = support_region.plane_offsets(np.vstack([feet, land]), tilt)
+        target = support_region.torso_target(
+            feet, after, leg, yaw, base, radii, margin, vertical_offset=dz, vertical_range=vrange
+        )
+        said.append(ok)
+        region.append(not target.empty)
+    said, region = np.array(said), np.array(region)
+    assert not np.any(said & ~region)  # never a yes the gait cannot serve
+    assert said.sum() >= 0.8 * region.sum() and 0 < region.sum() < len(region)
