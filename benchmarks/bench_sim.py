@@ -20,7 +20,7 @@ import time
 from pathlib import Path
 
 from quadnav.config import compose
-from quadnav.pipeline import run
+from quadnav.app.runner import run
 from tests.world.worlds_from_conf import GENTLE_FRACTAL_OVERRIDES
 
 SIM_COLUMNS = (

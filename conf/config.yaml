@@ -61,7 +61,7 @@ hydra:
     chdir: false
   callbacks:
     progress:  # "jobs done / total, failures so far" on the terminal during sweeps
-      _target_: quadnav.progress.SweepProgress
+      _target_: quadnav.app.progress.SweepProgress
   run:
     # sub-second part, so two runs started in the same second do not share a directory
     dir: results/runs/${now:%Y-%m-%d}/${now:%H-%M-%S.%f}_${hydra.runtime.choices.world}

@@ -1,6 +1,6 @@
 """``python -m quadnav`` is the ``quadnav`` command."""
 
-from quadnav.cli import main
+from quadnav.app.cli import main
 
 if __name__ == "__main__":
     main()

@@ -1,14 +1,15 @@
-"""The runner: one world in, one run directory out.
+"""The runner: one world in, one run directory out, from plain values.
 
 Each stage is a plain call that takes the previous stage's value objects:
 
     world -> TerrainMaps (height, gradient, cost, scatter) -> BodyPath -> FootstepPlan
           -> Motion -> physics replay -> run directory
 
-Everything pluggable is built from the config first (``build_components``), so a typo in
-the config fails before any work starts. A stage that cannot do its job raises
-``StageFailure``; the runner records it as the row's ``status`` and still writes what was
-made before it (maps, plan, trace, figures). ``result.json`` is written last.
+``run(parts, settings, out_dir)`` takes the stages already built (``Components``) and the
+run's plain settings (``RunSettings``); ``quadnav.app.runner`` builds both from a Hydra
+config, and a notebook or script can build them by hand. A stage that cannot do its job
+raises ``StageFailure``; the runner records it as the row's ``status`` and still writes what
+was made before it (maps, plan, trace, figures). ``result.json`` is written last.
 """
 
 from __future__ import annotations
@@ -16,20 +17,19 @@ from __future__ import annotations
 import logging
 import time
 import traceback
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
 import numpy as np
-from omegaconf import DictConfig, OmegaConf
 
 from quadnav.collision.base import CollisionChecker
-from quadnav.config import build
-from quadnav.errors import ConfigError, QuadnavError, StageFailure, missing_dependency
+from quadnav.errors import QuadnavError, StageFailure, missing_dependency
 from quadnav.gait.base import Gait, Motion
 from quadnav.io import pickles
-from quadnav.io.provenance import provenance
-from quadnav.io.results import empty_row, is_complete, read_result, write_result
+from quadnav.io.results import empty_row, write_result
+from quadnav.io.trace_options import TraceOptions
 from quadnav.maps.cost import CostModel
 from quadnav.maps.height import HeightMapper
 from quadnav.maps.terrain import TerrainMaps, terrain_maps
@@ -37,6 +37,7 @@ from quadnav.planning.body.base import BodyPath, BodyPlanner
 from quadnav.planning.steps.base import FootstepPlan, StepPlanner
 from quadnav.robot.model import RobotModel
 from quadnav.sim.base import Simulator
+from quadnav.validate import number, one_of, positive
 from quadnav.verdict import failure_reasons
 from quadnav.world.world import World, WorldGenerator
 
@@ -47,7 +48,11 @@ STAGES = ("world", "robot", "maps", "body", "steps", "motion", "sim")
 
 @dataclass
 class Components:
-    """Every pluggable stage, built from the config before any work starts."""
+    """Every pluggable stage, built before any work starts.
+
+    ``robot`` and ``collision`` are factories: a robot model holds a physics client, so it
+    is made when the robot stage runs, and a collision checker needs the robot and the world.
+    """
 
     world: WorldGenerator
     heightmap: HeightMapper
@@ -56,6 +61,29 @@ class Components:
     steps: StepPlanner
     gait: Gait
     sim: Simulator
+    robot: Callable[[], RobotModel]
+    collision: Callable[[RobotModel, World], CollisionChecker]
+
+
+@dataclass(frozen=True)
+class RunSettings:
+    """The run's own settings (conf/config.yaml's top-level keys), checked when made."""
+
+    seed: int = 0
+    goal_tolerance_m: float = 0.2
+    stop_after: str | None = None  # a stage of STAGES, or None for all of them
+    scatter_granularity: float = 0.1
+    scatter_max_cost: float = 0.9
+    trace: TraceOptions = field(default_factory=TraceOptions)
+    save_motion: bool = False  # plan.pkl also holds the whole motion
+    config_text: str | None = None  # the composed config (YAML), attached to the trace
+
+    def __post_init__(self) -> None:
+        positive(self.goal_tolerance_m, "goal_tolerance_m", "metres")
+        positive(self.scatter_granularity, "scatter.granularity", "metres")
+        number(self.scatter_max_cost, "scatter.max_cost", ge=0.0, le=1.0)
+        if self.stop_after is not None:
+            one_of(self.stop_after, "stop_after", STAGES)
 
 
 @dataclass
@@ -71,121 +99,30 @@ class RunState:
     sim: dict[str, Any] = field(default_factory=dict)
 
 
-def build_components(cfg: DictConfig) -> Components:
-    from quadnav.io.trace import TraceOptions  # (mcap and its kin load when a run ends)
+def run(
+    parts: Components, settings: RunSettings, out_dir: str | Path, row: dict | None = None
+) -> dict[str, Any]:
+    """Run the whole pipeline into ``out_dir``; return the result row.
 
-    TraceOptions.from_cfg(cfg)  # checked with the stages, so a bad value fails before a run
-    parts = Components(
-        world=build(cfg.world, WorldGenerator, "world"),
-        heightmap=build(cfg.heightmap, HeightMapper, "heightmap"),
-        costmap=build(cfg.costmap, CostModel, "costmap"),
-        body=build(cfg.planner.body, BodyPlanner, "planner/body"),
-        steps=build(cfg.planner.steps, StepPlanner, "planner/steps"),
-        gait=build(cfg.gait, Gait, "gait"),
-        sim=build(cfg.sim, Simulator, "sim"),
-    )
-    region = getattr(parts.world, "region", None)
-    if region is not None:  # a map too large to allocate is refused now, not after the world
-        parts.heightmap.check_region(region)
-    return parts
-
-
-def choices_of(cfg: DictConfig) -> dict[str, str]:
-    """The option chosen in each config group (``hydra.runtime.choices``), without Hydra's own."""
-    choices: dict[str, Any] = {}
-    if "hydra" in cfg:
-        choices = OmegaConf.to_container(cfg.hydra.runtime.choices, resolve=False)  # type: ignore[assignment]
-    else:
-        from hydra.core.hydra_config import HydraConfig
-
-        if HydraConfig.initialized():
-            choices = OmegaConf.to_container(HydraConfig.get().runtime.choices, resolve=False)  # type: ignore[assignment]
-    return {k: str(v) for k, v in choices.items() if not k.startswith("hydra/") and v is not None}
-
-
-def overrides_of(cfg: DictConfig) -> list[str]:
-    if "hydra" in cfg:
-        return list(cfg.hydra.overrides.task)
-    from hydra.core.hydra_config import HydraConfig
-
-    return list(HydraConfig.get().overrides.task) if HydraConfig.initialized() else []
-
-
-# result column -> (config group, key of its node in the config)
-_BACKEND_COLUMNS = {
-    "heightmap": ("heightmap", "heightmap"),
-    "costmap": ("costmap", "costmap"),
-    "planner_body": ("planner/body", "planner.body"),
-    "planner_steps": ("planner/steps", "planner.steps"),
-    "gait": ("gait", "gait"),
-    "collision": ("collision", "collision"),
-    "sim": ("sim", "sim"),
-}
-
-
-def backend_label(cfg: DictConfig, choices: dict[str, str], group: str, key: str) -> str | None:
-    """The option name of a group, or its ``_target_`` when the command line replaced it.
-
-    ``planner.body._target_=my_pkg.Planner`` keeps the option name ``astar`` in Hydra's
-    choices; labelling such a row ``astar`` would make it look like the built-in's.
-    """
-    overridden = any(o.lstrip("+~").startswith(f"{key}._target_=") for o in overrides_of(cfg))
-    if overridden or choices.get(group) is None:
-        return OmegaConf.select(cfg, f"{key}._target_")
-    return choices[group]
-
-
-def base_row(cfg: DictConfig) -> dict[str, Any]:
-    """The row's identity columns: world, robot, seed, backends, provenance."""
-    choices = choices_of(cfg)
-    row = empty_row()
-    row.update(
-        world=choices.get("world", cfg.world.get("name")),
-        robot=choices.get("robot", cfg.robot.get("name")),
-        seed=int(cfg.seed),
-        status="running",
-        success=False,  # until judge() finds a clean walk
-        failure_reasons=[],
-    )
-    row.update({col: backend_label(cfg, choices, g, k) for col, (g, k) in _BACKEND_COLUMNS.items()})
-    row.update(provenance(choices=choices, overrides=overrides_of(cfg), seed=int(cfg.seed)))
-    return row
-
-
-def run(cfg: DictConfig, out_dir: str | Path, skip_complete: bool = True) -> dict[str, Any]:
-    """Run the whole pipeline for ``cfg`` into ``out_dir``; return the result row.
-
-    A finished run directory (complete ``result.json``) is returned as is when
-    ``skip_complete`` (so an interrupted sweep re-started with the same command only runs
-    what is missing). Config and input errors are written to the row and re-raised;
-    stage failures and unexpected errors end up in the row only.
+    ``row`` brings the identity columns (world, robot, backends, provenance) the caller
+    knows; it is filled with every stage's metrics and the verdict. Config and input errors
+    are written to the row and re-raised; stage failures and unexpected errors end up in the
+    row only.
     """
     out_dir = Path(out_dir)
-    if skip_complete and is_complete(out_dir):
-        done = read_result(out_dir / "result.json")
-        if sorted(done.get("overrides") or []) != sorted(overrides_of(cfg)):
-            raise ConfigError(
-                f"the run directory {out_dir} already holds a finished run with other overrides "
-                f"({' '.join(done.get('overrides') or []) or 'none'}); choose another directory"
-            )
-        log.info("%s: complete result.json found, skipping", out_dir)
-        return done | {"skipped": True}
     out_dir.mkdir(parents=True, exist_ok=True)
-    row = base_row(cfg)
+    row = {**empty_row(), "seed": settings.seed, **(row or {})}
+    row.update(status="running", success=False, failure_reasons=[])  # until judged
     state = RunState()
-    stage = "config"
+    stage = "world"
     complete = True
-    rng = np.random.default_rng(int(cfg.seed))
-    stop_after = cfg.get("stop_after")
-    if stop_after is not None and stop_after not in STAGES:
-        raise ConfigError(f"stop_after={stop_after}: must be one of {', '.join(STAGES)} or null")
+    rng = np.random.default_rng(settings.seed)
     try:
-        parts = build_components(cfg)
         for stage in STAGES:
-            _run_stage(stage, cfg, parts, state, row, rng, out_dir)
-            if stage == stop_after:
+            _run_stage(stage, settings, parts, state, row, rng, out_dir)
+            if stage == settings.stop_after:
                 break
-        judge(row, state, float(cfg.goal_tolerance_m))
+        judge(row, state, settings.goal_tolerance_m)
     except StageFailure as failure:
         row.update(status=failure.status, failed_stage=stage, message=failure.message)
         row.update(success=False, failure_reasons=[failure.status])
@@ -193,40 +130,47 @@ def run(cfg: DictConfig, out_dir: str | Path, skip_complete: bool = True) -> dic
     except QuadnavError as exc:
         # bad config or input: the row records it, the caller prints it and exits non-zero
         row.update(status="error", failed_stage=stage, message=str(exc))
-        complete = False
-        _finish(cfg, state, row, out_dir, complete)
+        _finish(settings, state, row, out_dir, complete=False)
         raise
     except KeyboardInterrupt:
         # interrupted: keep what was made (a readable trace), leave the run to be re-run
         row.update(status="error", failed_stage=stage, message="interrupted")
-        _finish(cfg, state, row, out_dir, complete=False)
+        _finish(settings, state, row, out_dir, complete=False)
         raise
     except Exception as exc:
         missing = missing_dependency(exc, f"in the {stage} stage")
         if missing is not None:  # the environment, not the run: say so, like bad input
             row.update(status="error", failed_stage=stage, message=str(missing))
-            _finish(cfg, state, row, out_dir, complete=False)
+            _finish(settings, state, row, out_dir, complete=False)
             raise missing from exc
         # a bug, not an outcome: recorded, but left incomplete so a re-run tries again
         row.update(status="error", failed_stage=stage, message=f"{type(exc).__name__}: {exc}")
         (out_dir / "error.log").write_text(traceback.format_exc())
         complete = False
-    _finish(cfg, state, row, out_dir, complete)
+    _finish(settings, state, row, out_dir, complete)
     return row
 
 
 def _run_stage(
-    stage: str, cfg, parts: Components, state: RunState, row: dict, rng, out_dir: Path
+    stage: str,
+    settings: RunSettings,
+    parts: Components,
+    state: RunState,
+    row: dict,
+    rng: np.random.Generator,
+    out_dir: Path,
 ) -> None:
     if stage == "world":
         state.world = parts.world.build()
         row.update(world_start=list(state.world.start), world_goal=list(state.world.goal))
     elif stage == "robot":
-        state.robot = build(cfg.robot, RobotModel, "robot")
+        state.robot = parts.robot()
     elif stage == "maps":
         t0 = time.perf_counter()
         height = parts.heightmap.build(state.world, rng)
-        state.maps = terrain_maps(height, parts.costmap, **cfg.scatter)
+        state.maps = terrain_maps(
+            height, parts.costmap, settings.scatter_granularity, settings.scatter_max_cost
+        )
         row["map_build_s"] = time.perf_counter() - t0
         row.update(parts.heightmap.metrics())
         for name in ("height", "gradient", "cost", "scatter"):
@@ -253,9 +197,7 @@ def _run_stage(
             step_min_stability_margin_m=steps.min_stability_margin_m,
         )
     elif stage == "motion":
-        collision = build(
-            cfg.collision, CollisionChecker, "collision", robot=state.robot, world=state.world
-        )
+        collision = parts.collision(state.robot, state.world)
         try:
             t0 = time.perf_counter()
             motion = parts.gait.run(state.footsteps, state.maps, state.robot, collision)
@@ -263,7 +205,7 @@ def _run_stage(
         finally:
             collision.close()
         state.motion = motion
-        row.update(motion_metrics(motion, state.world.goal, float(cfg.goal_tolerance_m)))
+        row.update(motion_metrics(motion, state.world.goal, settings.goal_tolerance_m))
     elif stage == "sim":
         result = parts.sim.replay(state.motion, state.world, state.robot)
         state.sim = result
@@ -315,15 +257,18 @@ def motion_metrics(motion: Motion, goal, tolerance: float) -> dict[str, Any]:
     }
 
 
-def _finish(cfg: DictConfig, state: RunState, row: dict, out_dir: Path, complete: bool) -> None:
+def _finish(
+    settings: RunSettings, state: RunState, row: dict, out_dir: Path, complete: bool
+) -> None:
     """Write the plan, the trace and the figures from whatever was made, then result.json last."""
     # Imported here: these pull in matplotlib and mcap, which the stages themselves never need.
     from quadnav.io.figures import write_figures
     from quadnav.io.trace import write_trace
 
+    trace_inputs = (settings.trace, settings.config_text)
     writers = (
-        ("plan.pkl", lambda: _write_plan(state, out_dir, bool(cfg.get("save_motion")))),
-        ("trace.mcap", lambda: write_trace(out_dir / "trace.mcap", cfg, state)),
+        ("plan.pkl", lambda: _write_plan(state, out_dir, settings.save_motion)),
+        ("trace.mcap", lambda: write_trace(out_dir / "trace.mcap", state, *trace_inputs)),
         ("figures", lambda: write_figures(out_dir / "figures", state)),
     )
     for name, write in writers:

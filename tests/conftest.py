@@ -5,7 +5,7 @@ from __future__ import annotations
 import pytest
 from hydra.core.global_hydra import GlobalHydra
 
-from quadnav.config import compose
+from quadnav.app.config import compose
 from quadnav.robot.model import RobotModel
 
 

@@ -72,10 +72,11 @@ def test_maps_run_writes_the_run_directory(tmp_path):
 
 
 def test_unreachable_goal_is_a_status_not_a_crash(tmp_path):
-    """A goal on top of a 0.8 m box: the run ends with a status and exit 1, the row is written."""
+    """A goal beside a 0.8 m box, its feet on the box: the run ends with a status and exit 1,
+    the row is written. (A goal inside the box is bad input, refused before any work.)"""
     out = tmp_path / "run"
     proc = run_cli(
-        "world=obstacle", "world.goal=[4.0,2.6,0.0]", "stop_after=body", f"hydra.run.dir={out}"
+        "world=obstacle", "world.goal=[4.0,1.4,0.0]", "stop_after=body", f"hydra.run.dir={out}"
     )
     assert proc.returncode == 1, proc.stderr
     row = json.loads((out / "result.json").read_text())
@@ -103,6 +104,7 @@ def test_an_interrupted_run_keeps_a_readable_trace_and_reruns(tmp_path, monkeypa
     from mcap.reader import make_reader
 
     from quadnav import pipeline
+    from quadnav.app.runner import run
     from quadnav.io.results import is_complete
 
     def interrupted(*args, **kwargs):
@@ -111,7 +113,7 @@ def test_an_interrupted_run_keeps_a_readable_trace_and_reruns(tmp_path, monkeypa
     monkeypatch.setattr(pipeline, "terrain_maps", interrupted)
     out = tmp_path / "run"
     with pytest.raises(KeyboardInterrupt):
-        pipeline.run(cfg_factory("world=step", "heightmap.resolution=0.1"), out)
+        run(cfg_factory("world=step", "heightmap.resolution=0.1"), out)
     row = json.loads((out / "result.json").read_text())
     assert row["status"] == "error" and row["message"] == "interrupted"
     assert row["failed_stage"] == "maps" and not is_complete(out)

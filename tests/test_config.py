@@ -6,7 +6,7 @@ from pathlib import Path
 
 import pytest
 
-from quadnav.config import build
+from quadnav.app.config import build
 from quadnav.errors import ConfigError
 from quadnav.gait.base import Gait
 from quadnav.maps.cost import CostModel

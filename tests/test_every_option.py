@@ -17,8 +17,8 @@ import textwrap
 import pytest
 
 import quadnav
+from quadnav.app.config import build
 from quadnav.collision.base import CollisionChecker
-from quadnav.config import build
 from quadnav.errors import ConfigError, MissingDependency, missing_dependency
 from quadnav.paths import CONF_DIR
 from quadnav.robot.model import RobotModel
@@ -45,7 +45,7 @@ def test_every_world_builds_its_terrain(cfg_factory, world):
 
 @pytest.fixture(scope="module")
 def flat_world():
-    from quadnav.config import compose
+    from quadnav.app.config import compose
 
     return build(compose(["world=flat"]).world, WorldGenerator, "world").build()
 

@@ -14,8 +14,8 @@ from pathlib import Path
 
 import pytest
 
+from quadnav.app.runner import run
 from quadnav.paths import REPO_ROOT
-from quadnav.pipeline import run
 
 TABLE = REPO_ROOT / "results" / "paper_table.md"
 

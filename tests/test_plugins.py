@@ -28,8 +28,8 @@ import numpy as np
 import pytest
 from omegaconf import OmegaConf
 
+from quadnav.app.config import build, check_target, compose
 from quadnav.collision.base import CollisionChecker
-from quadnav.config import build, check_target, compose
 from quadnav.errors import ConfigError
 from quadnav.maps.cost import CostModel
 from quadnav.maps.gradient import gradient_map
@@ -222,7 +222,7 @@ def test_plugins_selected_both_ways_run_and_appear_in_the_report(tmp_path, capsy
     assert row["hl_expansions"] < rows["astar"]["hl_expansions"] / 2
 
     # 3. quadnav-report: the plugin runs beside the built-in one, in one table
-    from quadnav.cli import report_main
+    from quadnav.app.cli import report_main
 
     with pytest.raises(SystemExit) as done:
         report_main([str(sweep), str(run), "--by", "planner_body", "--out", str(tmp_path / "t")])

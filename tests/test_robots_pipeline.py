@@ -11,8 +11,8 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from quadnav import pipeline
-from quadnav.config import compose
+from quadnav.app import runner
+from quadnav.app.config import compose
 from quadnav.planning.steps.torso_estimate import base_state_feet, estimate_torso
 from quadnav.robot.spec_file import load_robot_file
 
@@ -30,7 +30,7 @@ SHORT_RAMP = (
 @pytest.mark.parametrize("robot", ["robosimian", "laikago", "a1"])
 def test_each_robot_climbs_the_ramp(robot, tmp_path):
     cfg = compose([*SHORT_RAMP, f"robot={robot}", f"hydra.run.dir={tmp_path / 'run'}"])
-    row = pipeline.run(cfg, tmp_path / "run", skip_complete=False)
+    row = runner.run(cfg, tmp_path / "run", skip_complete=False)
     assert row["status"] == "ok", row.get("message")
     assert row["goal_reached"] is True, row["goal_err_m"]
     assert row["ik_failures"] == 0

@@ -103,8 +103,8 @@ def test_submitit_local_runs_a_two_job_sweep(tmp_path):
 
 
 def _compose(*overrides: str):
-    from quadnav.config import compose
-    from quadnav.trials import register_resolvers
+    from quadnav.app.config import compose
+    from quadnav.app.trials import register_resolvers
 
     register_resolvers()
     return compose(list(overrides))

@@ -7,9 +7,9 @@ import json
 
 import pytest
 
-from quadnav.config import build, compose
+from quadnav.app.config import build, compose
+from quadnav.app.trials import clearance_to, obstacle_footprints, trial_poses, world_generator
 from quadnav.errors import ConfigError
-from quadnav.trials import clearance_to, obstacle_footprints, trial_poses, world_generator
 from quadnav.world.world import WorldGenerator
 
 REGION = (0.0, 0.0, 10.0, 6.0)
@@ -81,7 +81,7 @@ def test_footprints_of_a_world_without_obstacles():
 
 
 def test_result_row_carries_the_drawn_poses(tmp_path):
-    from quadnav.pipeline import run
+    from quadnav.app.runner import run
 
     cfg = compose(["experiment=random_trials", "world=obstacle", "seed=2", "stop_after=world"])
     row = run(cfg, tmp_path / "run")

@@ -25,5 +25,5 @@ hydra:
         exclude_keys: [experiment]
   callbacks:
     report:                            # quadnav-report --paper on the sweep when it ends
-      _target_: quadnav.progress.SweepReport
+      _target_: quadnav.app.progress.SweepReport
       paper: true                      # the report's own numbers as rows beside ours

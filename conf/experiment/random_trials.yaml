@@ -5,7 +5,7 @@
 #   quadnav experiment=random_trials                        (20 trials per world type)
 #   quadnav experiment=random_trials 'seed=range(100)'      (100)
 # The table then gives, per world type, the success rate and each metric's mean and std.
-# Poses stand clear of the world's obstacles (quadnav.trials); the obstacle world lays its
+# Poses stand clear of the world's obstacles (quadnav.app.trials); the obstacle world lays its
 # boxes out from the seed around them (world.layout=random, see quadnav.world.obstacle).
 trial:
   margin: 1.0                    # poses at least this far inside world.region (metres)
@@ -30,7 +30,7 @@ hydra:
         exclude_keys: [experiment]
   callbacks:
     trial_resolvers:             # registers ${trial_pose:...} wherever a job runs
-      _target_: quadnav.trials.TrialResolvers
+      _target_: quadnav.app.trials.TrialResolvers
     report:
-      _target_: quadnav.progress.SweepReport
+      _target_: quadnav.app.progress.SweepReport
       by: [world]                # success rate and the metrics' distribution per world type

@@ -29,5 +29,5 @@ hydra:
         exclude_keys: [experiment]
   callbacks:
     report:
-      _target_: quadnav.progress.SweepReport
+      _target_: quadnav.app.progress.SweepReport
       suite: true                # the terrain-suite table (terrain_suite.md), not the plain one

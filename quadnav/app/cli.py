@@ -1,6 +1,6 @@
 """Command-line entry points: ``quadnav`` (the Hydra app) and ``quadnav-report``.
 
-Hydra is imported here and in ``quadnav.config`` only; the stages never see it.
+Hydra is imported here and in ``quadnav.app.config`` only; the stages never see it.
 """
 
 from __future__ import annotations
@@ -23,7 +23,7 @@ log = logging.getLogger("quadnav")
 
 @hydra.main(config_path=str(CONF_DIR), config_name="config", version_base="1.3")
 def _app(cfg: DictConfig) -> dict | None:
-    from quadnav.pipeline import run
+    from quadnav.app.runner import run
 
     hc = HydraConfig.get()
     out_dir = Path(hc.runtime.output_dir)
@@ -47,7 +47,7 @@ def _app(cfg: DictConfig) -> dict | None:
 
 def main() -> None:
     """``quadnav [overrides...]``: check the overrides compose, then run the Hydra app."""
-    from quadnav.overrides import check_overrides
+    from quadnav.app.overrides import check_overrides
 
     try:
         problem = check_overrides(sys.argv[1:])

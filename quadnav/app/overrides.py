@@ -13,7 +13,7 @@ from hydra.core.override_parser.overrides_parser import OverridesParser
 from hydra.errors import HydraException, OverrideParseException
 from omegaconf.errors import OmegaConfBaseException
 
-from quadnav.config import compose
+from quadnav.app.config import compose
 from quadnav.errors import MissingDependency, QuadnavError
 
 # Flags the Hydra app takes that are not overrides (and the ones after which it only prints)
@@ -90,13 +90,14 @@ def _compose_problem(overrides: list[str]) -> str | None:
 
 def _build_problem(cfg) -> str | None:
     """Build every pluggable stage once, so a bad _target_ or parameter fails here."""
+    from quadnav.app.config import check_target
+    from quadnav.app.runner import build_components, settings_of
     from quadnav.collision.base import CollisionChecker
-    from quadnav.config import check_target
-    from quadnav.pipeline import build_components
     from quadnav.robot.model import RobotModel
 
     try:
         build_components(cfg)
+        settings_of(cfg)
         # these two need a physics client and a world to build: check their class only
         check_target(cfg.robot, RobotModel, "robot")
         check_target(cfg.collision, CollisionChecker, "collision")

@@ -5,7 +5,7 @@ A Hydra callback, registered in ``conf/config.yaml``::
     hydra:
       callbacks:
         progress:
-          _target_: quadnav.progress.SweepProgress
+          _target_: quadnav.app.progress.SweepProgress
 
 ``on_multirun_start`` (in the launching process) counts the jobs from the sweep's
 overrides and ``hydra.sweeper.params`` and writes the total to ``.progress.json`` in the
@@ -33,7 +33,7 @@ from omegaconf import DictConfig
 
 from quadnav.io.results import NOT_FAILED, RESULT_FILE
 
-log = logging.getLogger("quadnav.progress")
+log = logging.getLogger("quadnav.app.progress")
 
 STATE_FILE = ".progress.json"
 

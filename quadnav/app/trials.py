@@ -3,7 +3,7 @@
 ``experiment=random_trials`` sets ``world.start`` and ``world.goal`` to
 ``${trial_pose:start,${seed},${world.region},${trial.margin},${trial.min_distance},
 ${trial.clearance}}`` (and ``goal``). ``register_resolvers()`` must run before a config is
-resolved (``quadnav.cli`` and ``quadnav.config.compose`` call it). The same seed always
+resolved (``quadnav.app.cli`` and ``quadnav.app.config.compose`` call it). The same seed always
 gives the same poses, and the start and goal of one trial come from one stream, so they
 are at least ``min_distance`` apart.
 

@@ -1,7 +1,8 @@
 """The MCAP trace of one run (``trace.mcap``): opens in Foxglove with a 3D view and plots.
 
-``write_trace(path, cfg, state)`` receives the run's config and its ``RunState`` (any
-field may be None when the run failed part-way) and writes whatever exists:
+``write_trace(path, state, options, config_text)`` receives the run's ``RunState`` (any
+field may be None when the run failed part-way), its ``TraceOptions`` and the composed
+config as text, and writes whatever exists:
 
 - at t = 0: the terrain meshes, the height and cost maps (``foxglove.Grid``), the body
   path, one entity per footstep, start and goal arrows, and frame-locked link shapes;
@@ -27,19 +28,18 @@ import gc
 import logging
 import os
 from contextlib import contextmanager
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 import orjson
 from mcap.writer import Writer
-from omegaconf import DictConfig, OmegaConf
 from scipy.spatial.transform import Rotation
 
-from quadnav.errors import ConfigError
 from quadnav.io import trace_topics as T
 from quadnav.io.foxglove_schemas import schema_bytes
+from quadnav.io.trace_options import TraceOptions
 
 log = logging.getLogger(__name__)
 _NUMPY = orjson.OPT_SERIALIZE_NUMPY  # numpy scalars and arrays in a message serialise as numbers
@@ -171,7 +171,20 @@ class TraceWriter:
         self._writer.finish()
 
 
-def write_trace(path: str | Path, cfg: DictConfig | None, state) -> Path:
+@dataclass(frozen=True)
+class _Inputs:
+    """What every part of the trace may read besides the run's state."""
+
+    options: TraceOptions = field(default_factory=TraceOptions)
+    config_text: str | None = None  # the composed config (YAML), attached to the file
+
+
+def write_trace(
+    path: str | Path,
+    state,
+    options: TraceOptions | None = None,
+    config_text: str | None = None,
+) -> Path:
     """Write ``state`` (a pipeline ``RunState``, fields possibly None) as an MCAP file at ``path``.
 
     Returns the path. A part that fails (say forward kinematics at tick 40) is logged and
@@ -186,7 +199,8 @@ def write_trace(path: str | Path, cfg: DictConfig | None, state) -> Path:
         with open(tmp, "wb") as stream:
             trace = TraceWriter(stream)
             try:
-                problems = _write_parts(trace, state, cfg)
+                inputs = _Inputs(options or TraceOptions(), config_text)
+                problems = _write_parts(trace, state, inputs)
             finally:
                 # finished whatever happened: a run that fails part-way leaves a readable trace
                 trace.finish()
@@ -196,38 +210,6 @@ def write_trace(path: str | Path, cfg: DictConfig | None, state) -> Path:
     if problems:
         raise TraceIncomplete(f"{path.name} written without: " + "; ".join(problems))
     return path
-
-
-@dataclass(frozen=True)
-class TraceOptions:
-    """The config's ``trace`` keys: how much of the motion the trace keeps."""
-
-    # the per-tick topics at this rate; None: every control tick (conf/config.yaml's default)
-    rate_hz: float | None = 20.0
-
-    @classmethod
-    def from_cfg(cls, cfg: DictConfig | None) -> TraceOptions:
-        """The options of ``cfg.trace`` (absent: the defaults); ConfigError names a bad key."""
-        node = cfg.get("trace") if cfg is not None else None
-        if node is None or "rate_hz" not in node:
-            return cls()
-        rate = node.get("rate_hz")
-        if rate is None:
-            return cls(None)
-        if isinstance(rate, bool) or not isinstance(rate, int | float) or not rate > 0:
-            raise ConfigError(
-                f"trace.rate_hz={rate}: must be a number > 0 (Hz), or null for every control tick"
-            )
-        return cls(float(rate))
-
-    def ticks(self, n: int, dt: float) -> np.ndarray:
-        """Indices of the ticks (``dt`` apart) to write: all of them, or one every
-        ``1 / rate_hz`` seconds; the first and the last always."""
-        if self.rate_hz is None or n == 0:
-            return np.arange(n)
-        stride = max(1, round(1.0 / (self.rate_hz * dt)))
-        idx = np.arange(0, n, stride)
-        return idx if idx[-1] == n - 1 else np.append(idx, n - 1)
 
 
 @contextmanager
@@ -245,14 +227,14 @@ def _cyclic_gc_paused():
             gc.enable()
 
 
-def _write_parts(trace: TraceWriter, state, cfg) -> list[str]:
+def _write_parts(trace: TraceWriter, state, inputs: _Inputs) -> list[str]:
     """Write each part; one that fails is left out (the rest is still worth having) and named."""
     problems = []
     for part in _PARTS:  # defined at the end of the module, once every part exists
         name = part.__name__.removeprefix("_write_")
         try:
             with _cyclic_gc_paused():
-                part(trace, state, cfg)
+                part(trace, state, inputs)
         except Exception as exc:
             log.warning("trace: %s left out: %s: %s", name, type(exc).__name__, exc)
             problems.append(f"{name}: {type(exc).__name__}: {exc}")
@@ -265,9 +247,9 @@ class TraceIncomplete(RuntimeError):
     """The trace was finished and is readable, but some parts could not be written."""
 
 
-def _write_header(trace: TraceWriter, state, cfg: DictConfig | None) -> None:
-    if cfg is not None:
-        trace.attach(T.CONFIG_ATTACHMENT, T.CONFIG_MEDIA_TYPE, config_yaml(cfg).encode())
+def _write_header(trace: TraceWriter, state, inputs: _Inputs) -> None:
+    if inputs.config_text is not None:
+        trace.attach(T.CONFIG_ATTACHMENT, T.CONFIG_MEDIA_TYPE, inputs.config_text.encode())
     world = getattr(state, "world", None)
     motion = getattr(state, "motion", None)
     trace.metadata(
@@ -282,20 +264,7 @@ def _write_header(trace: TraceWriter, state, cfg: DictConfig | None) -> None:
     )
 
 
-def config_yaml(cfg: DictConfig) -> str:
-    """The composed config as YAML (without Hydra's own node), resolved where it can be."""
-    job = (
-        OmegaConf.masked_copy(cfg, [k for k in cfg if k != "hydra"])
-        if isinstance(cfg, DictConfig)
-        else cfg
-    )
-    try:
-        return OmegaConf.to_yaml(job, resolve=True)
-    except Exception:  # an interpolation only Hydra's runtime can resolve
-        return OmegaConf.to_yaml(job, resolve=False)
-
-
-def _write_maps(trace: TraceWriter, state, cfg=None) -> None:
+def _write_maps(trace: TraceWriter, state, inputs: _Inputs) -> None:
     maps = getattr(state, "maps", None)
     if maps is None:
         return
@@ -325,7 +294,7 @@ def _ground_z(state, xy: np.ndarray) -> np.ndarray:
     return np.nan_to_num(z, nan=0.0)
 
 
-def _write_world(trace: TraceWriter, state, cfg=None) -> None:
+def _write_world(trace: TraceWriter, state, inputs: _Inputs) -> None:
     world = getattr(state, "world", None)
     if world is None:
         return
@@ -354,7 +323,7 @@ def _write_world(trace: TraceWriter, state, cfg=None) -> None:
     trace.write(T.START_GOAL, 0.0, {"deletions": [], "entities": arrows})
 
 
-def _write_plan(trace: TraceWriter, state, cfg=None) -> None:
+def _write_plan(trace: TraceWriter, state, inputs: _Inputs) -> None:
     path = getattr(state, "body_path", None)
     if path is not None and len(path.poses):
         poses = np.asarray(path.poses, dtype=float)
@@ -395,7 +364,7 @@ def _foothold(eid: str, p, limb: int, radius: float, label: str) -> dict:
     return entity(eid, spheres=[sphere], metadata=meta)
 
 
-def _write_robot_shapes(trace: TraceWriter, state, cfg=None) -> None:
+def _write_robot_shapes(trace: TraceWriter, state, inputs: _Inputs) -> None:
     """One frame-locked entity per link: they move with /tf, so the robot walks in the 3D panel.
 
     The shapes are the URDF's collision primitives (``RobotModel.link_shapes()``) where the
@@ -470,7 +439,7 @@ def _torso_size(spec) -> tuple[float, float, float]:
 _FK_CHUNK = 500  # ticks whose forward kinematics are computed in one vectorised call
 
 
-def _write_motion(trace: TraceWriter, state, cfg=None) -> None:
+def _write_motion(trace: TraceWriter, state, inputs: _Inputs) -> None:
     motion = getattr(state, "motion", None)
     if motion is None or motion.n_ticks == 0:
         return
@@ -482,7 +451,7 @@ def _write_motion(trace: TraceWriter, state, cfg=None) -> None:
     times = motion.times
     torsos = np.asarray(motion.torso, dtype=float)
     qs = np.asarray(motion.joints, dtype=float)
-    ticks = TraceOptions.from_cfg(cfg).ticks(motion.n_ticks, motion.dt)
+    ticks = inputs.options.ticks(motion.n_ticks, motion.dt)
     for first in range(0, len(ticks), _FK_CHUNK):
         chunk = ticks[first : first + _FK_CHUNK]
         # forward kinematics of a chunk of ticks in one batched call
@@ -583,7 +552,7 @@ def sim_ticks(sim_t: np.ndarray, motion_dt: float) -> np.ndarray:
     return np.unique(np.r_[idx, len(sim_t) - 1])
 
 
-def _write_sim(trace: TraceWriter, state, cfg=None) -> None:
+def _write_sim(trace: TraceWriter, state, inputs: _Inputs) -> None:
     """The physics replay as a second robot (``sim/`` frames), its contacts and its errors."""
     sim = getattr(state, "sim", None) or {}
     rec = sim.get("trace") if isinstance(sim, dict) else None
@@ -601,7 +570,7 @@ def _write_sim(trace: TraceWriter, state, cfg=None) -> None:
             {"deletions": [], "entities": _link_entities(robot, T.SIM_PREFIX, T.SIM_LINK_COLOR)},
         )
     idx = sim_ticks(t_all, dt)
-    idx = idx[TraceOptions.from_cfg(cfg).ticks(len(idx), dt)]  # one per motion tick kept
+    idx = idx[inputs.options.ticks(len(idx), dt)]  # one per motion tick kept
     torso = np.asarray(rec["torso"], dtype=float)[idx]
     q = np.asarray(rec["joints"], dtype=float)[idx]
     metrics = _sim_metric_arrays(rec, idx, motion)

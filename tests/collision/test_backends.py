@@ -7,11 +7,11 @@ import numpy as np
 import pytest
 import trimesh
 
+from quadnav.app.config import build
 from quadnav.collision.base import CollisionChecker
 from quadnav.collision.fcl_backend import FclChecker
 from quadnav.collision.pybullet_backend import PybulletChecker
 from quadnav.collision.trimesh_backend import TrimeshChecker
-from quadnav.config import build
 from quadnav.errors import ConfigError
 from quadnav.robot.transforms import yaw_quat
 from quadnav.world.world import World

@@ -1,4 +1,4 @@
-"""The motion stage end to end: quadnav.pipeline.run on a short flat crawl."""
+"""The motion stage end to end: quadnav.app.runner.run on a short flat crawl."""
 
 from __future__ import annotations
 
@@ -6,7 +6,7 @@ import json
 
 import pytest
 
-from quadnav import pipeline
+from quadnav.app import runner
 from quadnav.io import pickles
 
 
@@ -15,7 +15,7 @@ def test_pipeline_runs_the_crawl_and_writes_its_metrics(cfg_factory, tmp_path):
     cfg = cfg_factory(
         "world=flat", "world.goal=[2.2,3.0,0.0]", "gait.cspace_planner=none", "save_motion=true"
     )
-    row = pipeline.run(cfg, tmp_path / "run", skip_complete=False)
+    row = runner.run(cfg, tmp_path / "run", skip_complete=False)
     assert row["status"] == "ok", row.get("message")
     assert row["ik_failures"] == 0
     assert row["self_collision_s"] == 0.0
@@ -31,7 +31,7 @@ def test_pipeline_runs_the_crawl_and_writes_its_metrics(cfg_factory, tmp_path):
     assert motion.joint_names
     # without save_motion (the default) plan.pkl is the plan alone: a few kB
     cfg = cfg_factory("world=flat", "world.goal=[2.2,3.0,0.0]", "gait.cspace_planner=none")
-    pipeline.run(cfg, tmp_path / "lean", skip_complete=False)
+    runner.run(cfg, tmp_path / "lean", skip_complete=False)
     lean = pickles.load(tmp_path / "lean" / "plan.pkl")
     assert set(lean) == {"body_path", "footsteps"}
     assert (tmp_path / "lean" / "plan.pkl").stat().st_size < 200_000

@@ -5,10 +5,10 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+from quadnav.app.progress import count_jobs, sweep_status
+from quadnav.app.trials import trial_poses
 from quadnav.errors import ConfigError
 from quadnav.io.results import empty_row, write_result
-from quadnav.progress import count_jobs, sweep_status
-from quadnav.trials import trial_poses
 
 
 def test_count_jobs_of_the_readme_sweep():
@@ -53,7 +53,7 @@ def test_trial_poses_reject_impossible_margins():
 
 
 def test_sweep_failures_names_every_job_that_did_not_succeed(tmp_path):
-    from quadnav.progress import sweep_failures
+    from quadnav.app.progress import sweep_failures
 
     statuses = ("ok", "ik_failure", "stopped", "no_step_plan")
     for i, status in enumerate(statuses):

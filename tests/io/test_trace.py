@@ -11,14 +11,18 @@ import pytest
 from mcap.reader import make_reader
 from omegaconf import OmegaConf
 
+from quadnav.app.runner import config_yaml
 from quadnav.errors import ConfigError
 from quadnav.io import trace_topics as T
-from quadnav.io.trace import TraceIncomplete, TraceOptions, write_trace
+from quadnav.io.trace import TraceIncomplete, write_trace
+from quadnav.io.trace_options import TraceOptions
 from tests.io.synthetic import SLOPE, StandInRobot, make_state
 
 CFG = OmegaConf.create(
     {"seed": 3, "world": {"name": "ramp", "slope_deg": 5.7}, "hydra": {"x": "${now:%H}"}}
 )
+TEXT = config_yaml(CFG)  # what the runner attaches
+EVERY = TraceOptions(rate_hz=None)  # every tick, so counts match the synthetic motion
 
 
 def read_trace(path):
@@ -50,7 +54,7 @@ def check_schemas(summary) -> None:
 
 
 def test_full_trace_reads_back(tmp_path, full_state):
-    path = write_trace(tmp_path / "trace.mcap", CFG, full_state)
+    path = write_trace(tmp_path / "trace.mcap", full_state, EVERY, TEXT)
     summary, msgs, attachments, metadata = read_trace(path)
     check_schemas(summary)
     assert set(msgs) == {t for t, _ in T.PLAN_TOPICS}
@@ -112,8 +116,8 @@ def test_full_trace_reads_back(tmp_path, full_state):
 
 
 def test_trace_is_reproducible(tmp_path, full_state):
-    a = write_trace(tmp_path / "a.mcap", CFG, full_state).read_bytes()
-    b = write_trace(tmp_path / "b.mcap", CFG, full_state).read_bytes()
+    a = write_trace(tmp_path / "a.mcap", full_state, EVERY, TEXT).read_bytes()
+    b = write_trace(tmp_path / "b.mcap", full_state, EVERY, TEXT).read_bytes()
     assert a == b
 
 
@@ -129,7 +133,7 @@ def test_trace_is_reproducible(tmp_path, full_state):
 )
 def test_partial_run_leaves_readable_trace(tmp_path, parts):
     state = make_state(*parts) if parts else make_state("none")
-    path = write_trace(tmp_path / "trace.mcap", CFG, state)
+    path = write_trace(tmp_path / "trace.mcap", state, EVERY, TEXT)
     summary, msgs, attachments, _ = read_trace(path)
     check_schemas(summary)
     assert T.CONFIG_ATTACHMENT in attachments
@@ -140,7 +144,7 @@ def test_partial_run_leaves_readable_trace(tmp_path, parts):
 
 def test_motion_without_robot_still_moves_the_torso(tmp_path):
     state = make_state("maps", "motion")
-    _, msgs, _, _ = read_trace(write_trace(tmp_path / "trace.mcap", None, state))
+    _, msgs, _, _ = read_trace(write_trace(tmp_path / "trace.mcap", state, EVERY))
     assert len(msgs["/joint_states"]) == state.motion.n_ticks
     assert all(len(m["transforms"]) == 1 for _, m in msgs["/tf"])
 
@@ -162,7 +166,7 @@ class FailingRobot(StandInRobot):
 def test_exception_mid_write_leaves_finished_trace(tmp_path, full_state):
     full_state.robot = FailingRobot()
     with pytest.raises(TraceIncomplete, match="motion: RuntimeError: physics client went away"):
-        write_trace(tmp_path / "trace.mcap", CFG, full_state)
+        write_trace(tmp_path / "trace.mcap", full_state, EVERY, TEXT)
     summary, msgs, _, metadata = read_trace(tmp_path / "trace.mcap")
     check_schemas(summary)
     # forward kinematics runs in chunks of ticks, so the failing chunk's /tf is not written;
@@ -178,7 +182,7 @@ def test_exception_mid_write_leaves_finished_trace(tmp_path, full_state):
 def test_trace_leaves_a_disabled_collector_disabled(tmp_path, full_state):
     gc.disable()
     try:
-        write_trace(tmp_path / "trace.mcap", CFG, full_state)
+        write_trace(tmp_path / "trace.mcap", full_state, EVERY, TEXT)
         assert not gc.isenabled()
     finally:
         gc.enable()
@@ -191,18 +195,18 @@ def test_trace_rate_keeps_one_tick_in_k_and_the_last():
     np.testing.assert_array_equal(ten.ticks(101, 0.01), np.arange(0, 101, 10))
     np.testing.assert_array_equal(ten.ticks(95, 0.01), [*range(0, 95, 10), 94])
     np.testing.assert_array_equal(TraceOptions(rate_hz=1e3).ticks(4, 0.01), np.arange(4))
-    assert TraceOptions.from_cfg(OmegaConf.create({"trace": {"rate_hz": None}})) == every
-    assert TraceOptions() == TraceOptions.from_cfg(OmegaConf.create({})) == TraceOptions(20.0)
+    assert TraceOptions.from_mapping({"rate_hz": None}) == every
+    assert TraceOptions() == TraceOptions.from_mapping(None) == TraceOptions(20.0)
     with pytest.raises(ConfigError, match="trace.rate_hz=0"):
-        TraceOptions.from_cfg(OmegaConf.create({"trace": {"rate_hz": 0}}))
+        TraceOptions.from_mapping({"rate_hz": 0})
 
 
 def test_trace_rate_thins_the_per_tick_topics(tmp_path, full_state):
     n, dt = full_state.motion.n_ticks, full_state.motion.dt
     rate = 1.0 / (3 * dt)  # one tick in three
-    write_trace(tmp_path / "all.mcap", CFG, full_state)
+    write_trace(tmp_path / "all.mcap", full_state, EVERY, TEXT)
     slow = OmegaConf.merge(CFG, {"trace": {"rate_hz": rate}})
-    write_trace(tmp_path / "slow.mcap", slow, full_state)
+    write_trace(tmp_path / "slow.mcap", full_state, TraceOptions.from_mapping(slow.trace), TEXT)
     _, every, _, _ = read_trace(tmp_path / "all.mcap")
     _, thin, _, _ = read_trace(tmp_path / "slow.mcap")
     kept = len(TraceOptions(rate_hz=rate).ticks(n, dt))

@@ -1,4 +1,4 @@
-"""Traces and figures written by real runs of the pipeline (``quadnav.pipeline.run``)."""
+"""Traces and figures written by real runs of the pipeline (``quadnav.app.runner.run``)."""
 
 from __future__ import annotations
 
@@ -11,7 +11,7 @@ FAST = ["heightmap.resolution=0.1"]
 
 
 def _run(cfg_factory, tmp_path, *overrides):
-    from quadnav.pipeline import run
+    from quadnav.app.runner import run
 
     out = tmp_path / "run"
     row = run(cfg_factory(*FAST, *overrides), out)

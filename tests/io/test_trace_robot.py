@@ -11,6 +11,7 @@ from scipy.spatial.transform import Rotation
 
 from quadnav.gait.base import Motion
 from quadnav.io.trace import write_trace
+from quadnav.io.trace_options import TraceOptions
 from quadnav.robot import model
 from tests.io.synthetic import RunState, ramp_maps
 
@@ -48,7 +49,7 @@ def nominal_walk(robot, n: int = 5) -> Motion:
 def test_tf_reproduces_link_poses(tmp_path, robot):
     motion = nominal_walk(robot)
     state = RunState(robot=robot, maps=ramp_maps(), motion=motion)
-    path = write_trace(tmp_path / "trace.mcap", None, state)
+    path = write_trace(tmp_path / "trace.mcap", state, TraceOptions(rate_hz=None))
     with open(path, "rb") as f:
         msgs = {}
         for _, channel, message in make_reader(f).iter_messages():

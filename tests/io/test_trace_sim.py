@@ -9,7 +9,7 @@ from scipy.spatial.transform import Rotation
 from quadnav.io import trace_topics as T
 from quadnav.io.trace import sim_ticks, write_trace
 from tests.io.synthetic import make_state
-from tests.io.test_trace import CFG, check_schemas, read_trace
+from tests.io.test_trace import EVERY, TEXT, check_schemas, read_trace
 
 RATE = 240.0
 OFFSET = np.array([0.01, 0.0, -0.02])  # the synthetic simulated torso's error (m): 0.0224 m
@@ -51,7 +51,9 @@ def test_sim_ticks_pick_one_sample_per_motion_tick():
 def test_synthetic_replay_reads_back_as_a_second_robot(tmp_path):
     state = make_state()
     state.sim = {"sim_fell": False, "trace": synthetic_sim(state.motion)}
-    summary, msgs, _, metadata = read_trace(write_trace(tmp_path / "trace.mcap", CFG, state))
+    summary, msgs, _, metadata = read_trace(
+        write_trace(tmp_path / "trace.mcap", state, EVERY, TEXT)
+    )
     check_schemas(summary)  # every channel, the sim ones too, has its registered schema
     assert {t for t, _ in T.ALL_TOPICS} == set(msgs)
     assert "quadnav.errors" not in metadata
@@ -102,7 +104,9 @@ def test_sim_trace_without_a_motion_still_writes(tmp_path):
     state = make_state()
     state.sim = {"trace": synthetic_sim(state.motion)}
     state.motion = None  # e.g. a state rebuilt from a pickle without the plan
-    summary, msgs, _, metadata = read_trace(write_trace(tmp_path / "trace.mcap", CFG, state))
+    summary, msgs, _, metadata = read_trace(
+        write_trace(tmp_path / "trace.mcap", state, EVERY, TEXT)
+    )
     check_schemas(summary)
     assert len(msgs["/sim/tf"]) > 0 and "quadnav.errors" not in metadata
 
@@ -122,7 +126,9 @@ def test_real_standing_replay_in_the_trace(tmp_path):
         motion = standing(robot, world, seconds=0.2)  # 5 ticks of 0.05 s
         result = PybulletSimulator(settle_s=0.25, hold_s=0.0).replay(motion, world, robot)
         state = RunState(world=world, robot=robot, motion=motion, sim=result)
-        summary, msgs, _, metadata = read_trace(write_trace(tmp_path / "trace.mcap", CFG, state))
+        summary, msgs, _, metadata = read_trace(
+            write_trace(tmp_path / "trace.mcap", state, EVERY, TEXT)
+        )
     finally:
         robot.close()
     check_schemas(summary)

@@ -8,7 +8,7 @@ from pathlib import Path
 import pytest
 import yaml
 
-from quadnav.config import build
+from quadnav.app.config import build
 from quadnav.errors import ConfigError, InputError
 from quadnav.paths import ROBOTS_DIR
 from quadnav.robot.model import RobotModel

@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from quadnav.config import build
+from quadnav.app.config import build
 from quadnav.errors import ConfigError, InputError
 from quadnav.gait.base import Motion
 from quadnav.robot.model import RobotModel

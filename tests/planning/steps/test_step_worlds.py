@@ -127,9 +127,9 @@ def test_a_goal_off_the_path_ends_with_no_step_plan_inside_the_budget():
 
 def test_pipeline_writes_the_step_metrics(tmp_path):
     cfg = _compose("world=flat", "stop_after=steps")
-    from quadnav import pipeline
+    from quadnav.app import runner
 
-    row = pipeline.run(cfg, tmp_path / "run")
+    row = runner.run(cfg, tmp_path / "run")
     assert row["status"] == "stopped", row["message"]  # (stop_after: planned, not walked)
     assert (
         row["n_steps"] > 0 and row["step_expansions"] >= row["n_steps"] and row["step_search_s"] > 0
