@@ -7,17 +7,25 @@ shift_speed: 0.25            # mean torso speed during a shift (m/s)
 shift_min_duration_s: 0.4    # shortest torso shift (s)
 max_rotation_rate: 0.5       # bound on the torso's angular speed, i.e. change per tick x rate (rad/s)
 support_margin: null         # the support triangle is shrunk by this before the centroid is taken (m); null = the robot's support_margin (robosimian 0.05)
-swing_clearance: 0.05        # the arc's apex is raised to clear the terrain under it by this (m)
-max_step_height: 0.3         # ... but never above this apex (m)
-height_window: 0.2           # torso height = mean terrain height within this radius, + nominal height (m)
-contact_height: 0.01         # a swing foot lower than this above the terrain at lift-off/touch-down is in stance (m)
+swing_clearance: 0.05        # the foot crosses this far above the terrain within its radius (m): it lifts straight up, crosses, sets straight down
+max_step_height: 0.3         # ... but never lifts more than this above the higher foothold (m)
+swing_min_phase: 0.15        # least share of a swing's time for each of lift, cross and lower (in (0, 1/3))
+height_window: 0.2           # torso_height=terrain: torso height = mean terrain height within this radius, + nominal height (m)
+contact_height: 0.01         # a foot rising straight off (or onto) its foothold is in stance while its sole is within this of the terrain within its radius (m)
+torso_height: reach          # reach | terrain: each waypoint's height chosen with its attitude so every limb it serves is inside its reach band (reach_model), or the report's terrain under the torso + nominal height
+height_span: 0.3             # torso_height=reach: heights searched within the feet's mean height + nominal height +- this (m)
+body_clearance: 0.05         # ... the torso's and shoulders' shapes stay this far above the terrain near them (m), counted with the limbs' slack
+height_weight: 4.0           # ... cost per m^2 of departure from that height, against metres of the limbs' reach slack
+level_weight: 0.1            # ... cost per rad^2 of roll and pitch (a level torso when reach allows)
+slack_target: 0.1            # ... reach slack (m) each served limb (and the torso over the terrain) should keep: less costs its shortfall, more is worth nothing
+slack_scale: 0.01            # ... softness of that hinge (m)
 torso_rotation: optimise     # optimise | fixed (fixed = roll = pitch = 0, yaw = heading: the report)
-rotation:                    # the torso rotation optimiser (used when torso_rotation=optimise)
+rotation:                    # the torso attitude's bounds (searched when torso_rotation=optimise)
   max_tilt_rad: 0.35         # roll and pitch bound (rad)
   max_yaw_offset_rad: 0.35   # yaw bound around the stance's heading (rad)
   max_change_rad: 0.2        # largest change of roll, pitch or yaw from one torso waypoint to the next (rad)
-  vertical_range: null       # vertical foot offset at which a limb counts as out of range (m); null = the robot's vertical_range (robosimian 0.25)
-  smoothness: 0.5            # weight of the squared change from the previous waypoint
+  vertical_range: null       # vertical foot offset (from the plane of the feet) at which a range circle of the support region shrinks to nothing (m); null = the robot's vertical_range (robosimian 0.25)
+  smoothness: 0.5            # cost per rad^2 of change from the previous waypoint, against metres of the limbs' reach slack
 cspace_planner: ompl         # ompl | none: plan a colliding swing or shift in configuration space
 cspace:                      # the configuration-space planner (used when cspace_planner=ompl)
   planner: rrtconnect        # rrtconnect | prm

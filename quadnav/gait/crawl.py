@@ -3,19 +3,25 @@
 For every step of the FootstepPlan:
 
 1. **Torso shift** to the centroid of the support triangle (the three feet that stay, shrunk
-   by ``support_margin``) ∩ the five range circles (``support_region.torso_target``), at
-   the terrain height under it plus the nominal height, with the rotation chosen by
-   ``torso_rotation`` (``optimise`` or the report's ``fixed``). An empty region is a flag
-   in ``Motion.flags`` and the torso goes to the fallback target.
-2. **Swing** of the moving foot on the report's arc, its orientation slerped from the
-   ground normal where it lifts to the ground normal where it lands.
+   by ``support_margin``) ∩ the five range circles, each shrunk by its foot's offset from
+   the plane of the feet (``support_region.torso_target``, ``reach_model``). The height
+   and the rotation are chosen together (``torso_rotation.TorsoPose``) so that every limb
+   the waypoint serves (the stance, the moving foot's whole swing) is inside its reach
+   band and the torso clears the terrain (``torso_height=terrain``: the report's terrain
+   under the torso plus the nominal height). The height blends between waypoints. An
+   empty region is a flag in ``Motion.flags`` and the torso goes to the fallback target.
+2. **Swing** of the moving foot: straight up off its foothold, across above the terrain
+   within the foot's radius, straight down (``swing.lifted_arc``), its orientation slerped
+   from the ground normal where it lifts to the ground normal where it lands while it
+   crosses.
 
 Every tick is solved with full-body IK seeded from the previous tick (a failed tick counts
-as an IK failure and keeps the previous joints) and checked by the collision backend with
-the stance feet excused. When a segment's straight interpolation collides and its end
-configurations do not, ``cspace_planner=ompl`` replaces it with an OMPL path (the moving
-limb's joint space for a swing, the torso pose for a shift). A final shift settles the
-torso over the last stance.
+as an IK failure and takes the solver's best effort) and checked by the collision backend
+with the stance feet excused (a swing foot rising straight off its foothold is still in
+stance while it touches the terrain within its radius). When a segment collides,
+``cspace_planner=ompl`` replaces its bad stretch with an OMPL path from the last clear
+configuration before it to the first clear one after it (the moving limb's joint space for
+a swing, the torso pose for a shift). A final shift settles the torso over the last stance.
 """
 
 from __future__ import annotations
@@ -34,16 +40,22 @@ from quadnav.gait.orientation import foot_rotations, slerp
 from quadnav.gait.support_region import (
     TorsoTarget,
     fit_torso_xy_yaw,
+    plane_offsets,
     polygon_of,
     stability_margins,
     torso_target,
 )
-from quadnav.gait.swing import clearance_height, smooth_profile, swing_arc
-from quadnav.gait.torso_rotation import TorsoRotation
+from quadnav.gait.swing import ACROSS, lift_clearance, lifted_arc, smooth_profile
+from quadnav.gait.torso_rotation import TorsoPose, TorsoRotation
 from quadnav.maps.terrain import TerrainMaps
 from quadnav.planning.steps.base import FootstepPlan
+from quadnav.robot.reach_model import reach_band
 
 CSPACE_CHOICES = ("ompl", "none")
+HEIGHT_CHOICES = ("reach", "terrain")
+BODY_GROUND_RADIUS = 0.1  # metres: a body point keeps clear of the terrain within this of it
+PLANT_RADIUS = 0.01  # metres: a swing foot this close (horizontally) to a foothold is over it
+GROUND_RING = 12  # directions of the ring of points a foot's nearby terrain is sampled on
 COM_CHOICES = ("torso", "links")
 
 
@@ -59,6 +71,7 @@ class Segment:
     step: int
     kind: str  # "shift" | "swing"
     leg: int = 0
+    lift_off: np.ndarray | None = None  # (3,) a swing's foothold before it (the arc's start)
 
 
 @dataclass(frozen=True)
@@ -105,6 +118,14 @@ class CrawlGait(Gait):
         max_step_height: float = 0.3,
         height_window: float = 0.2,
         contact_height: float = 0.01,
+        torso_height: str = "reach",
+        height_span: float = 0.3,
+        body_clearance: float = 0.05,
+        height_weight: float = 4.0,
+        level_weight: float = 0.1,
+        slack_scale: float = 0.01,
+        slack_target: float = 0.1,
+        swing_min_phase: float = 0.15,
         torso_rotation: str = "optimise",
         rotation: dict | None = None,
         cspace_planner: str = "ompl",
@@ -130,10 +151,25 @@ class CrawlGait(Gait):
             "max_step_height": max_step_height,
             "height_window": height_window,
             "contact_height": contact_height,
+            "height_span": height_span,
+            "body_clearance": body_clearance,
+            "height_weight": height_weight,
+            "level_weight": level_weight,
+            "slack_target": slack_target,
         }
         for key, value in nonneg.items():
             if not (isinstance(value, int | float) and math.isfinite(value) and value >= 0):
                 raise ConfigError(f"gait.{key}={value}: must be a number >= 0 (metres)")
+        if not (isinstance(slack_scale, int | float) and slack_scale > 0):
+            raise ConfigError(f"gait.slack_scale={slack_scale}: must be a number > 0 (metres)")
+        if not (isinstance(swing_min_phase, int | float) and 0 < swing_min_phase < 1 / 3):
+            raise ConfigError(
+                f"gait.swing_min_phase={swing_min_phase}: must be in (0, 1/3) (share of a swing)"
+            )
+        if torso_height not in HEIGHT_CHOICES:
+            raise ConfigError(
+                f"gait.torso_height={torso_height}: must be one of {', '.join(HEIGHT_CHOICES)}"
+            )
         if cspace_planner not in CSPACE_CHOICES:
             raise ConfigError(
                 f"gait.cspace_planner={cspace_planner}: must be one of {', '.join(CSPACE_CHOICES)}"
@@ -153,7 +189,19 @@ class CrawlGait(Gait):
         self.max_step_height = float(max_step_height)
         self.height_window = float(height_window)
         self.contact_height = float(contact_height)
+        self.torso_height = torso_height
+        self.body_clearance = float(body_clearance)
+        self.swing_min_phase = float(swing_min_phase)
         self.rotation = TorsoRotation(torso_rotation, **(rotation or {}))
+        # in terrain mode the height is the terrain's (no span to search): only the attitude
+        self.pose = TorsoPose(
+            self.rotation,
+            height_span if torso_height == "reach" else 0.0,
+            height_weight,
+            level_weight,
+            slack_scale,
+            slack_target,
+        )
         self.cspace_planner = cspace_planner
         self.cspace_cfg = dict(cspace or {})
         self.planner = JointSpacePlanner(**self.cspace_cfg) if cspace_planner == "ompl" else None
@@ -177,6 +225,19 @@ class CrawlGait(Gait):
             mean = np.nanmean(np.where(np.isfinite(h), h, np.nan), axis=1)
         return np.where(np.isfinite(mean), mean, fallback)
 
+    def _ground_max(self, maps: TerrainMaps, xy: np.ndarray, radius: float) -> np.ndarray:
+        """Highest terrain within ``radius`` of each point ``(n, 2)``: a foot sphere of that
+        radius whose sole is above it clears the terrain (sampled at the centre and on rings
+        at the radius and half of it; outside the map: -inf)."""
+        xy = np.atleast_2d(xy)
+        angles = np.linspace(0.0, 2 * np.pi, GROUND_RING, endpoint=False)
+        ring = np.column_stack([np.cos(angles), np.sin(angles)])
+        ring = np.vstack([[0.0, 0.0], radius * ring, 0.5 * radius * ring])
+        pts = xy[:, None, :] + ring[None]
+        h = maps.height.value_at(pts[..., 0], pts[..., 1], outside=np.nan)
+        h = np.where(np.isfinite(h), h, -np.inf)
+        return h.max(axis=1)
+
     def _foot_quat(
         self, maps: TerrainMaps, p: np.ndarray, yaw: float, upright: np.ndarray
     ) -> np.ndarray:
@@ -185,48 +246,128 @@ class CrawlGait(Gait):
         gx, gy = np.nan_to_num(gx), np.nan_to_num(gy)
         return foot_rotations(gx, gy, yaw, upright).as_quat()[0]
 
+    def _lift(self, maps: TerrainMaps, p0, pf, apex: float, radius: float) -> float:
+        """The swing's lift above its higher foothold: clear of the terrain within the foot's
+        radius all along the horizontal path, footholds included."""
+        u = np.linspace(0.0, 1.0, max(2, int(np.ceil(np.hypot(*(pf[:2] - p0[:2])) / 0.02)) + 1))
+        path = p0[None, :2] + u[:, None] * (pf[:2] - p0[:2])[None]
+        ground = self._ground_max(maps, path, radius)
+        return lift_clearance(p0, pf, apex, ground, self.swing_clearance, self.max_step_height)
+
     # ---- the loop -------------------------------------------------------------------------
-    def waypoints(self, plan: FootstepPlan, maps: TerrainMaps, spec, reach) -> list[Waypoint]:
+    def waypoints(self, plan: FootstepPlan, maps: TerrainMaps, robot) -> list[Waypoint]:
         """The torso waypoint of every step (and the final settle), before any IK.
 
-        Pure geometry: the support-region centroid, the terrain height and the rotation
-        chosen for each step, in order (each rotation is bounded by the previous one).
-        The first entry is the starting pose.
+        Pure geometry: the support-region centroid (range circles shrunk by each foot's
+        offset from the plane of the feet), then height and attitude chosen together
+        (``TorsoPose``) so every limb the waypoint serves is inside its reach band: the
+        stance, and the moving foot's whole swing (lift-off, the corners above both
+        footholds, the landing). Each attitude is bounded by the previous one. The first
+        entry is the starting pose.
         """
+        spec = robot.spec
         base = spec.base_state
         nominal_h = float(spec.nominal_height)
-        radii = np.asarray(reach.range_radius, dtype=np.float64)
+        radii = np.asarray(robot.reach.range_radius, dtype=np.float64)
         shrink = self.support_margin if self.support_margin is not None else spec.support_margin
+        apex = self.step_height if self.step_height is not None else float(spec.step_height)
+        band = reach_band(robot)
+        uprights = self._uprights(robot, np.asarray(robot.nominal_q(), dtype=np.float64))
+        vrange = float(self.rotation.vertical_range or spec.vertical_range)
+        tilt = self.rotation.max_tilt if self.rotation.mode == "optimise" else 0.0
+
+        def rotations(points: np.ndarray, limbs: np.ndarray, yaw: float) -> np.ndarray:
+            quats = [
+                self._foot_quat(maps, p, yaw, uprights[i - 1])
+                for p, i in zip(points, limbs, strict=True)
+            ]
+            return Rotation.from_quat(np.asarray(quats)).as_matrix()
+
+        body = _body_points(robot)
+
+        def under(xy: np.ndarray, yaw: float) -> np.ndarray:
+            """The terrain near each body point (the torso over ``xy`` at ``yaw``) + clearance."""
+            c, sn = np.cos(yaw), np.sin(yaw)
+            pts = xy + body[:, :2] @ np.array([[c, sn], [-sn, c]])
+            return self._ground_max(maps, pts, BODY_GROUND_RADIUS) + self.body_clearance
+
+        def z_guess(xy: np.ndarray, feet: np.ndarray) -> float:
+            if self.torso_height == "terrain":  # the report: terrain under the torso + nominal
+                return float(self._ground(maps, xy, float(feet[:, 2].mean()))[0]) + nominal_h
+            return float(feet[:, 2].mean()) + nominal_h
+
         feet = np.asarray(plan.initial, dtype=np.float64)
         xy, yaw = fit_torso_xy_yaw(feet[:, :2], base)
-        z = float(self._ground(maps, xy, float(feet[:, 2].mean()))[0]) + nominal_h
-        rpy = np.array([0.0, 0.0, yaw])
+        limbs4 = np.arange(1, 5)
+        z, rpy, _ = self.pose.choose(
+            xy,
+            z_guess(xy, feet),
+            yaw,
+            None,
+            feet,
+            rotations(feet, limbs4, yaw),
+            limbs4,
+            band,
+            body,
+            under(xy, yaw),
+        )
         out = [Waypoint(-1, 0, np.array([*xy, z]), rpy, None)]
         for k in range(plan.n_steps):
             leg, before, after = int(plan.legs[k]), plan.before(k), plan.stances[k]
             _, heading = fit_torso_xy_yaw(after[:, :2], base)
             heading = yaw + np.angle(np.exp(1j * (heading - yaw)))  # continuous heading
-            target = torso_target(before, after, leg, heading, base, radii, shrink)
-            z = float(self._ground(maps, target.xy, float(before[:, 2].mean()))[0]) + nominal_h
-            centre = np.array([*target.xy, z])
-            serve = np.vstack([before, after[leg - 1]])
-            limbs = np.array([1, 2, 3, 4, leg])
-            rpy = self.rotation.choose(
-                centre, heading, rpy, serve, limbs, base, nominal_h, radii, spec.vertical_range
+            p0, pf = before[leg - 1], after[leg - 1]
+            serve5 = np.vstack([before, pf])
+            target = torso_target(
+                before,
+                after,
+                leg,
+                heading,
+                base,
+                radii,
+                shrink,
+                vertical_offset=plane_offsets(serve5, tilt),
+                vertical_range=vrange,
+            )
+            top = max(p0[2], pf[2]) + self._lift(maps, p0, pf, apex, spec.foot_radius)
+            corners = np.array([[*p0[:2], top], [*((p0[:2] + pf[:2]) / 2), top], [*pf[:2], top]])
+            serve = np.vstack([serve5, corners])
+            limbs = np.array([1, 2, 3, 4, leg, leg, leg, leg])
+            rots = rotations(serve, limbs, heading)
+            rots[5] = rots[leg - 1]  # above the lift-off the foot is still turned as it was
+            previous = np.concatenate([[z], rpy])
+            z, rpy, _ = self.pose.choose(
+                target.xy,
+                z_guess(target.xy, before),
+                heading,
+                previous,
+                serve,
+                rots,
+                limbs,
+                band,
+                body,
+                under(target.xy, heading),
             )
             yaw = float(rpy[2])
-            out.append(Waypoint(k, leg, centre, rpy, target))
+            out.append(Waypoint(k, leg, np.array([*target.xy, z]), rpy, target))
         if self.settle:
             last = plan.stances[-1] if plan.n_steps else feet
             xy, heading = fit_torso_xy_yaw(last[:, :2], base)
             heading = yaw + np.angle(np.exp(1j * (heading - yaw)))
-            z = float(self._ground(maps, xy, float(last[:, 2].mean()))[0]) + nominal_h
-            centre = np.array([*xy, z])
-            limbs = np.arange(1, 5)
-            rpy = self.rotation.choose(
-                centre, heading, rpy, last, limbs, base, nominal_h, radii, spec.vertical_range
+            previous = np.concatenate([[z], rpy])
+            z, rpy, _ = self.pose.choose(
+                xy,
+                z_guess(xy, last),
+                heading,
+                previous,
+                last,
+                rotations(last, limbs4, heading),
+                limbs4,
+                band,
+                body,
+                under(xy, heading),
             )
-            out.append(Waypoint(max(plan.n_steps - 1, 0), 0, centre, rpy, None))
+            out.append(Waypoint(max(plan.n_steps - 1, 0), 0, np.array([*xy, z]), rpy, None))
         return out
 
     def run(
@@ -238,21 +379,20 @@ class CrawlGait(Gait):
         regions flagged, never raised.
         """
         spec = robot.spec
-        nominal_h = float(spec.nominal_height)
         apex = self.step_height if self.step_height is not None else float(spec.step_height)
         q_nominal = np.asarray(robot.nominal_q(), dtype=np.float64)
         uprights = self._uprights(robot, q_nominal)
         flags: list[str] = []
         track = Track()
         cspace_log: list[str] = []
-        points = self.waypoints(plan, maps, spec, robot.reach)
+        points = self.waypoints(plan, maps, robot)
 
         feet = np.asarray(plan.initial, dtype=np.float64)
         init = points[0]
         yaw = float(init.rpy[2])
         torso = np.concatenate([init.centre, Rotation.from_euler("xyz", init.rpy).as_quat()])
         quats = np.array([self._foot_quat(maps, feet[i], yaw, uprights[i]) for i in range(4)])
-        state = {"q": q_nominal.copy(), "torso": torso}
+        state = {"q": q_nominal.copy(), "torso": torso, "maps": maps, "cspace_log": cspace_log}
         # the starting pose gets its own solve, so the first tick is a real configuration
         first = robot.ik(torso, feet, quats if spec.foot_orientation else None, seed=q_nominal)
         if first.ok:
@@ -266,20 +406,20 @@ class CrawlGait(Gait):
             before = plan.before(k) if leg else last
             if point.target is not None and point.target.empty:
                 flags.append(f"step {k}: empty support region (leg {leg}); fallback target used")
-            shift = self._shift(
-                state["torso"], point.centre, point.rpy, before, quats, k, maps, nominal_h
-            )
+            shift = self._shift(state["torso"], point.centre, point.rpy, before, quats, k, maps)
             self._execute(shift, robot, collision, spec, state, track, cspace_log)
             if not leg:  # the final settle
                 continue
             after = plan.stances[k]
             land = self._foot_quat(maps, after[leg - 1], float(point.rpy[2]), uprights[leg - 1])
-            swing = self._swing(state["torso"], before, after, leg, quats, land, k, maps, apex)
+            swing = self._swing(
+                state["torso"], before, after, leg, quats, land, k, maps, apex, spec.foot_radius
+            )
             self._execute(swing, robot, collision, spec, state, track, cspace_log)
             quats = quats.copy()
             quats[leg - 1] = land
         if not track.torso:  # an empty plan without settle: one tick standing still
-            hold = self._shift(torso, init.centre, init.rpy, feet, quats, 0, maps, nominal_h)
+            hold = self._shift(torso, init.centre, init.rpy, feet, quats, 0, maps)
             self._execute(hold, robot, collision, spec, state, track, cspace_log)
         return self._motion(track, robot, flags, cspace_log)
 
@@ -290,7 +430,7 @@ class CrawlGait(Gait):
         return Rotation.from_quat(quats).as_matrix()
 
     # ---- segments -----------------------------------------------------------------------------
-    def _shift(self, start, centre, rpy, feet, quats, step, maps, nominal_h) -> Segment:
+    def _shift(self, start, centre, rpy, feet, quats, step, maps) -> Segment:
         r0 = Rotation.from_quat(start[3:])
         r1 = Rotation.from_euler("xyz", rpy)
         angle = float((r1 * r0.inv()).magnitude())
@@ -305,14 +445,17 @@ class CrawlGait(Gait):
         # the first tick of the profile is the previous segment's last one: left out
         s = smooth_profile(np.linspace(0.0, 1.0, n))[1:]
         xy = start[:2] + s[:, None] * (centre[:2] - start[:2])
-        # the height follows the (smoothed) terrain under the torso; the offsets at both ends
-        # are blended in so the path starts where the torso is and ends at the target
-        ends = (
-            self._ground(maps, np.vstack([start[:2], centre[:2]]), centre[2] - nominal_h)
-            + nominal_h
-        )
-        ground = self._ground(maps, xy, centre[2] - nominal_h) + nominal_h
-        zs = ground + (1.0 - s) * (start[2] - ends[0]) + s * (centre[2] - ends[1])
+        if self.torso_height == "reach":
+            # both ends were chosen for these very feet: blend between them (the terrain
+            # under the torso says nothing about what the limbs can reach)
+            zs = start[2] + s * (centre[2] - start[2])
+        else:
+            # the report: the height follows the (smoothed) terrain under the torso; the
+            # offsets at both ends are blended in so the path starts and ends where it must
+            nominal_h = centre[2] - float(self._ground(maps, centre[:2], centre[2])[0])
+            ends = self._ground(maps, np.vstack([start[:2], centre[:2]]), centre[2]) + nominal_h
+            ground = self._ground(maps, xy, centre[2] - nominal_h) + nominal_h
+            zs = ground + (1.0 - s) * (start[2] - ends[0]) + s * (centre[2] - ends[1])
         q = slerp(start[3:], r1.as_quat(), s)
         torso = np.column_stack([xy, zs, q])
         m = len(s)
@@ -326,22 +469,25 @@ class CrawlGait(Gait):
             kind="shift",
         )
 
-    def _swing(self, torso, before, after, leg, quats, land, step, maps, apex) -> Segment:
+    def _swing(self, torso, before, after, leg, quats, land, step, maps, apex, radius) -> Segment:
         n = max(2, int(math.ceil(self.swing_duration_s / self.dt)) + 1)
-        t = smooth_profile(np.linspace(0.0, 1.0, n))[1:]
+        tau = np.linspace(0.0, 1.0, n)[1:]
         p0, pf = before[leg - 1], after[leg - 1]
-        chord = p0[None, :2] + t[:, None] * (pf[:2] - p0[:2])[None]
-        ground = maps.height.value_at(chord[:, 0], chord[:, 1], outside=np.nan)
-        ground = np.where(np.isfinite(ground), ground, -np.inf)
-        h = clearance_height(p0, pf, apex, ground, t, self.swing_clearance, self.max_step_height)
-        arc = swing_arc(p0, pf, h, t)
-        m = len(t)
+        lift = self._lift(maps, p0, pf, apex, radius)
+        arc, phase = lifted_arc(p0, pf, lift, tau, self.swing_min_phase)
+        m = len(tau)
         feet = np.broadcast_to(before, (m, 4, 3)).copy()
         feet[:, leg - 1] = arc
+        # the foot turns from its lift-off to its landing orientation while it crosses
+        across = (
+            np.interp(tau, tau[phase == ACROSS][[0, -1]], [0.0, 1.0])
+            if (phase == ACROSS).any()
+            else tau
+        )
         qs = np.broadcast_to(quats, (m, 4, 4)).copy()
-        qs[:, leg - 1] = slerp(quats[leg - 1], land, t)
+        qs[:, leg - 1] = slerp(quats[leg - 1], land, across)
         stance = np.ones((m, 4), dtype=bool)
-        stance[:, leg - 1] = self._contact(maps, arc)
+        stance[:, leg - 1] = self._contact(maps, arc, phase, radius)
         stay = [i for i in range(4) if i != leg - 1]
         return Segment(
             torso=np.broadcast_to(torso, (m, 7)).copy(),
@@ -352,51 +498,63 @@ class CrawlGait(Gait):
             step=step,
             kind="swing",
             leg=leg,
+            lift_off=p0.copy(),
         )
 
-    def _contact(self, maps: TerrainMaps, arc: np.ndarray) -> np.ndarray:
-        """Which ticks of a swing still (or already) touch the ground: the runs at both ends
-        where the foot is less than ``contact_height`` above the terrain. Mid-swing ticks are
-        never excused, so a foot scraping the ground there is an environment collision."""
-        ground = maps.height.value_at(arc[:, 0], arc[:, 1], outside=np.nan)
-        low = ~((arc[:, 2] - np.nan_to_num(ground, nan=-np.inf)) >= self.contact_height)
-        contact = np.zeros(len(arc), dtype=bool)
-        lead = int(np.argmin(low)) if not low.all() else len(arc)
-        trail = int(np.argmin(low[::-1])) if not low.all() else len(arc)
-        quarter = len(arc) // 4  # never more than a quarter of the swing at each end
-        contact[: min(lead, quarter)] = True
-        contact[len(arc) - min(trail, quarter) :] = True
-        contact[-1] = True  # the last tick has landed
-        return contact
+    def _contact(
+        self, maps: TerrainMaps, arc: np.ndarray, phase: np.ndarray, radius: float
+    ) -> np.ndarray:
+        """Which ticks of a swing still (or already) touch the ground.
+
+        A foot rising straight out of its foothold (or sinking straight onto it) touches only
+        what it touched standing there; it is in contact while its sole is less than
+        ``contact_height`` above the highest terrain within its radius (a sphere beside a
+        block face slides along the face). Once it moves sideways it is in the air, so a
+        foot scraping anything while it crosses is an environment collision.
+        """
+        ground = self._ground_max(maps, arc[:, :2], radius)
+        near = (arc[:, 2] - ground) < self.contact_height
+        contact = near & (phase != ACROSS)
+        # only the runs that reach the swing's ends: a foot that left the ground is airborne
+        lead = int(np.argmin(contact)) if not contact.all() else len(arc)
+        trail = int(np.argmin(contact[::-1])) if not contact.all() else len(arc)
+        out = np.zeros(len(arc), dtype=bool)
+        out[:lead] = True
+        out[len(arc) - trail :] = True
+        out[-1] = True  # the last tick has landed
+        return out
 
     # ---- solving and checking -----------------------------------------------------------------
     def _execute(
         self, seg: Segment, robot, collision, spec, state, track: Track, cspace_log: list
     ) -> None:
-        """IK and collision for every tick of ``seg``; OMPL replaces a colliding transition."""
+        """IK and collision for every tick of ``seg``; OMPL replaces a colliding transition.
+
+        A tick whose IK fails takes the solver's best-effort configuration (the feet as near
+        their targets as it got) and counts as an IK failure: keeping the previous joints
+        while the torso moves on would drag the stance feet through the ground.
+        """
         use_quats = bool(spec.foot_orientation)
         n = len(seg.torso)
-        q_prev = state["q"]
-        q_start = q_prev
-        # the whole segment's targets are known up front: one batched solve (ik_batch), then
-        # a failed tick keeps the previous configuration, as a tick-by-tick loop would
-        qs, ok, residual = _solve_segment(robot, seg, use_quats, q_prev)
-        joints = np.empty((n, len(q_prev)))
-        for i in range(n):
-            if ok[i]:
-                q_prev = qs[i]
-            joints[i] = q_prev
+        q_start = state["q"]
+        # the whole segment's targets are known up front: one batched solve (ik_batch)
+        joints, ok, residual = _solve_segment(robot, seg, use_quats, q_start)
         self_col, env_col = self._check(collision, seg.torso, joints, seg.stance)
         feet = seg.feet
-        if self.planner is not None and np.any(self_col | env_col) and ok[-1]:
-            planned = self._replan(seg, robot, collision, q_start, joints, ok, cspace_log)
+        if self.planner is not None and np.any(self_col | env_col):
+            planned = self._replan(
+                seg, robot, collision, state, joints, ok, self_col | env_col, cspace_log
+            )
             # a planned transition is kept only when it is better than the straight one
-            if planned is not None and not _not_better(planned[2:], (ok, self_col, env_col)):
-                torso, joints, ok, self_col, env_col = planned
-                seg.torso = torso
-                feet = np.asarray(
+            if planned is not None and not _not_better(planned[3:], (ok, self_col, env_col)):
+                torso, joints, stance, ok, self_col, env_col = planned
+                seg.torso, seg.stance = torso, stance
+                feet = seg.feet.copy()
+                moved = np.asarray(
                     [robot.foot_positions(t, q) for t, q in zip(torso, joints, strict=True)]
                 )
+                leg = seg.leg - 1 if seg.kind == "swing" else slice(None)
+                feet[:, leg] = moved[:, leg]  # the planned limb goes where its joints put it
             elif planned is not None:
                 cspace_log.append(f"step {seg.step} {seg.kind}: planned path not better, dropped")
         state["q"] = joints[-1].copy()
@@ -434,61 +592,86 @@ class CrawlGait(Gait):
         report = collision.check(torso, q, stance)
         return not (report.self_collision or report.env_collision)
 
-    def _replan(self, seg: Segment, robot, collision, q0, joints, ok, cspace_log):
-        """An OMPL transition for a colliding segment whose end configurations are free.
+    def _replan(self, seg: Segment, robot, collision, state, joints, ok, bad, cspace_log):
+        """An OMPL transition around the bad (colliding or IK-failing) ticks of ``seg``.
 
-        Returns ``(torso, joints, ok, self_col, env_col)`` for the whole segment, or None.
+        It is planned from the last clear configuration before the first bad tick (the
+        previous segment's last one when the first tick is bad) to the first clear one after
+        the last: those are collision-free and solved by construction, where the first and
+        last airborne ticks need not be. Returns ``(torso, joints, stance, ok, self_col,
+        env_col)`` for the whole segment, or None.
         """
-        if seg.kind != "swing":
-            q1 = joints[-1]
-            free0 = self._free(collision, seg.torso[0], q0, seg.stance[0])
-            if not (free0 and self._free(collision, seg.torso[-1], q1, seg.stance[-1])):
-                cspace_log.append(f"step {seg.step} shift: end configuration in collision")
-                return None
-            return self._replan_shift(seg, robot, collision, q0, cspace_log)
-        # a swing: plan between the first and last ticks where the foot is off the ground
-        # (the lift-off and touch-down ticks stay on the arc), foot not excused in between
-        leg = seg.leg
-        air = np.flatnonzero(~seg.stance[:, leg - 1])
-        if len(air) < 2 or not (ok[air[0]] and ok[air[-1]]):
-            cspace_log.append(f"step {seg.step} swing: no free lift-off/touch-down to plan between")
+        bad = bad | ~ok
+        idx = np.flatnonzero(bad)
+        n = len(seg.torso)
+        if idx[-1] == n - 1:
+            cspace_log.append(f"step {seg.step} {seg.kind}: its last tick is not clear")
             return None
-        i0, i1 = int(air[0]), int(air[-1])
-        stance, torso = seg.stance[i0], seg.torso[i0]
-        qa, qb = joints[i0], joints[i1]
-        if not (
-            self._free(collision, torso, qa, stance) and self._free(collision, torso, qb, stance)
-        ):
-            cspace_log.append(f"step {seg.step} swing: lift-off or touch-down in collision")
-            return None
+        i0, i1 = int(idx[0]) - 1, int(idx[-1]) + 1  # i0 = -1: the previous segment's end
+        q_a = state["q"] if i0 < 0 else joints[i0]
+        torso_a = state["torso"] if i0 < 0 else seg.torso[i0]
+        if seg.kind == "swing":
+            return self._replan_swing(seg, robot, collision, state, joints, ok, i0, i1, q_a)
+        return self._replan_shift(
+            seg, robot, collision, joints, ok, i0, i1, q_a, torso_a, cspace_log
+        )
+
+    def _planted(self, maps, foot: np.ndarray, ends: np.ndarray, radius: float) -> bool:
+        """The swing foot is still (or already) on its foothold: straight above one of the
+        two ``ends`` and touching the terrain within its radius (``_contact``'s rule)."""
+        if np.min(np.hypot(*(ends[:, :2] - foot[:2]).T)) > PLANT_RADIUS:
+            return False
+        return bool(
+            foot[2] - self._ground_max(maps, foot[None, :2], radius)[0] < self.contact_height
+        )
+
+    def _replan_swing(self, seg, robot, collision, state, joints, ok, i0, i1, q_a):
+        cspace_log = state["cspace_log"]
+        leg, maps, radius = seg.leg, state["maps"], float(robot.spec.foot_radius)
+        torso = seg.torso[0]
+        ends = np.array([seg.lift_off, seg.feet[-1, leg - 1]])
         idx = np.asarray(robot.limb_joints(leg))
-        base_q = qb.copy()
+        q_b = joints[i1]
+        base_q = q_b.copy()
+        stance0 = seg.stance[0].copy()
+
+        def stance_of(q: np.ndarray) -> np.ndarray:
+            st = stance0.copy()
+            st[leg - 1] = self._planted(maps, robot.foot_positions(torso, q)[leg - 1], ends, radius)
+            return st
 
         def valid(x: np.ndarray) -> bool:
             q = base_q.copy()
             q[idx] = x
-            return self._free(collision, torso, q, stance)
+            return self._free(collision, torso, q, stance_of(q))
 
-        path = self.planner.plan(
-            qa[idx], qb[idx], robot.lower[idx], robot.upper[idx], valid, i1 - i0 + 1
-        )
+        if not (valid(q_a[idx]) and valid(q_b[idx])):
+            cspace_log.append(f"step {seg.step} swing: an end of the transition is in collision")
+            return None
+        m = i1 - i0 + 1
+        path = self.planner.plan(q_a[idx], q_b[idx], robot.lower[idx], robot.upper[idx], valid, m)
         if path is None:
             cspace_log.append(f"step {seg.step} swing: no joint-space path found")
             return None
-        out = joints.copy()
-        out[i0 : i1 + 1] = qb
-        out[i0 : i1 + 1, idx] = path
-        self_col, env_col = self._check(collision, seg.torso, out, seg.stance)
+        out, new_ok, stance = joints.copy(), ok.copy(), seg.stance.copy()
+        lo = max(i0, 0)
+        rows = path[1:] if i0 < 0 else path  # i0 = -1 is the previous segment's tick
+        out[lo : i1 + 1] = base_q
+        out[lo : i1 + 1, idx] = rows
+        new_ok[lo : i1 + 1] = True  # the moving limb has no target now; the others hold q_b's
+        for i in range(lo, i1 + 1):
+            stance[i] = stance_of(out[i])
+        self_col, env_col = self._check(collision, seg.torso, out, stance)
         cspace_log.append(f"step {seg.step} swing: planned in limb {leg}'s joint space")
-        return seg.torso, out, ok.copy(), self_col, env_col
+        return seg.torso, out, stance, new_ok, self_col, env_col
 
-    def _replan_shift(self, seg: Segment, robot, collision, q0, cspace_log):
+    def _replan_shift(self, seg, robot, collision, joints, ok, i0, i1, q_a, torso_a, cspace_log):
         """A torso path (x, y, z, roll, pitch, yaw) whose IK configurations are collision-free."""
         use_quats = bool(robot.spec.foot_orientation)
         feet, quats = seg.feet[0], seg.quats[0]
         stance = seg.stance[0]
-        start = np.concatenate([seg.torso[0, :3], _rpy(seg.torso[0])])
-        goal = np.concatenate([seg.torso[-1, :3], _rpy(seg.torso[-1])])
+        start = np.concatenate([torso_a[:3], _rpy(torso_a)])
+        goal = np.concatenate([seg.torso[i1, :3], _rpy(seg.torso[i1])])
         goal[3:] = start[3:] + np.angle(np.exp(1j * (goal[3:] - start[3:])))
         pad = np.array([0.15, 0.15, 0.1, 0.3, 0.3, 0.3])
         lower = np.minimum(start, goal) - pad
@@ -498,34 +681,34 @@ class CrawlGait(Gait):
             return np.concatenate([x[:3], Rotation.from_euler("xyz", x[3:]).as_quat()])
 
         def valid(x: np.ndarray) -> bool:
-            res = robot.ik(pose(x), feet, quats if use_quats else None, seed=q0)
+            res = robot.ik(pose(x), feet, quats if use_quats else None, seed=q_a)
             return bool(res.ok) and self._free(collision, pose(x), res.q, stance)
 
-        path = self.planner.plan(start, goal, lower, upper, valid, len(seg.torso))
+        m = i1 - i0 + 1
+        path = self.planner.plan(start, goal, lower, upper, valid, m)
         if path is None:
             cspace_log.append(f"step {seg.step} shift: no torso path found")
             return None
-        torso = np.array([pose(x) for x in path])
-        m = len(torso)
-        path_seg = Segment(
-            torso=torso,
-            feet=np.broadcast_to(feet, (m, 4, 3)),
-            quats=np.broadcast_to(quats, (m, 4, 4)),
-            stance=seg.stance,
+        lo = max(i0, 0)
+        rows = path[1:] if i0 < 0 else path
+        torso = seg.torso.copy()
+        torso[lo : i1 + 1] = np.array([pose(x) for x in rows])
+        k = len(rows)
+        part = Segment(
+            torso=torso[lo : i1 + 1],
+            feet=np.broadcast_to(feet, (k, 4, 3)),
+            quats=np.broadcast_to(quats, (k, 4, 4)),
+            stance=seg.stance[lo : i1 + 1],
             support=seg.support,
             step=seg.step,
             kind=seg.kind,
         )
-        qs, ok, _ = _solve_segment(robot, path_seg, use_quats, q0)
-        joints = np.empty((m, len(q0)))
-        q_prev = q0
-        for i in range(m):  # a failed tick keeps the previous configuration
-            if ok[i]:
-                q_prev = qs[i]
-            joints[i] = q_prev
-        self_col, env_col = self._check(collision, torso, joints, seg.stance)
+        qs, part_ok, _ = _solve_segment(robot, part, use_quats, q_a)
+        out, new_ok = joints.copy(), ok.copy()
+        out[lo : i1 + 1], new_ok[lo : i1 + 1] = qs, part_ok
+        self_col, env_col = self._check(collision, torso, out, seg.stance)
         cspace_log.append(f"step {seg.step} shift: planned in torso pose space")
-        return torso, joints, ok, self_col, env_col
+        return torso, out, seg.stance.copy(), new_ok, self_col, env_col
 
     def _com(self, robot, torso: np.ndarray, joints: np.ndarray) -> np.ndarray:
         """Mass-weighted centre of mass (x, y) of every link, per tick."""
@@ -585,6 +768,38 @@ def _solve_segment(robot, seg: Segment, use_quats: bool, seed: np.ndarray):
         if res.ok:
             q_prev = np.asarray(res.q, dtype=np.float64)
     return q, ok, residual
+
+
+def _body_points(robot) -> np.ndarray:
+    """``(p, 3)`` points on the collision shapes of the torso and the links fixed to the first
+    joint of each limb (the shoulders), torso frame, nominal posture: what must not sink onto
+    the terrain. Boxes give their corners, cylinders their rims, spheres their six poles."""
+    torso = np.array([0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0])
+    poses = robot.link_matrices(torso, robot.nominal_q())
+    angles = np.linspace(0.0, 2 * np.pi, 8, endpoint=False)
+    out = []
+    for pose, shapes, k in zip(poses, robot.link_shapes(), robot._link_k, strict=True):
+        if k > 1:
+            continue
+        for shape in shapes:
+            if shape.kind == "box":
+                half = np.asarray(shape.size) / 2.0
+                local = np.array(np.meshgrid(*[[-h, h] for h in half])).reshape(3, -1).T
+            elif shape.kind == "cylinder":
+                r, length = shape.size
+                rim = np.column_stack([r * np.cos(angles), r * np.sin(angles)])
+                local = np.vstack(
+                    [np.column_stack([rim, np.full(8, z)]) for z in (-length / 2, length / 2)]
+                )
+            elif shape.kind == "sphere":
+                local = shape.size[0] * np.vstack([np.eye(3), -np.eye(3)])
+            else:
+                local = (
+                    np.asarray(shape.mesh.vertices) if shape.mesh is not None else np.zeros((0, 3))
+                )
+            homo = np.column_stack([local, np.ones(len(local))])
+            out.append((pose @ shape.origin @ homo.T).T[:, :3])
+    return np.vstack(out) if out else np.zeros((0, 3))
 
 
 def _not_better(new: tuple, old: tuple) -> bool:

@@ -4,7 +4,9 @@ The support triangle is formed by the three feet that stay during the next step.
 circle is centred on where the torso would sit, at the target heading, for a foot to be in
 its base state (the foot's position minus its rotated base-state offset), with the radius
 the torso can move from there before that limb runs out of range (``Reach.range_radius``).
-The report uses five circles: the four feet now, and the moving foot where it lands.
+The report uses five circles: the four feet now, and the moving foot where it lands. The
+crawl shrinks each circle by its foot's vertical offset (``reach_model``): the report's
+circles are sampled at the nominal height on flat ground.
 """
 
 from __future__ import annotations
@@ -14,6 +16,8 @@ from dataclasses import dataclass
 import numpy as np
 import shapely
 from shapely.geometry import MultiPoint, Point, Polygon
+
+from quadnav.robot.reach_model import effective_range_radius
 
 CIRCLE_SEGMENTS = 32  # quarter-circle segments of the range circles' polygons
 
@@ -58,6 +62,21 @@ class TorsoTarget:
     empty: bool  # the intersection was empty: the fallback was used
 
 
+def plane_offsets(feet: np.ndarray, max_tilt: float) -> np.ndarray:
+    """``(k,)``: each foot's height above the least-squares plane through ``feet (k, 3)``,
+    the plane's tilt clipped to ``max_tilt`` (rad): what is left for the limbs once the
+    torso has tilted as far as it may towards the plane of its feet."""
+    f = np.asarray(feet, dtype=np.float64)
+    a = np.column_stack([f[:, 0] - f[:, 0].mean(), f[:, 1] - f[:, 1].mean()])
+    z = f[:, 2] - f[:, 2].mean()
+    g = np.linalg.lstsq(a, z, rcond=None)[0] if len(f) >= 3 else np.zeros(2)
+    slope = float(np.hypot(*g))
+    limit = float(np.tan(max_tilt))
+    if slope > limit:
+        g = g * limit / slope
+    return z - a @ g
+
+
 def torso_target(
     before: np.ndarray,
     after: np.ndarray,
@@ -66,13 +85,19 @@ def torso_target(
     base_state: np.ndarray,
     range_radius: np.ndarray,
     margin: float = 0.0,
+    vertical_offset: np.ndarray | None = None,
+    vertical_range: float | None = None,
 ) -> TorsoTarget:
     """The centroid of (support triangle shrunk by ``margin``) ∩ the five range circles.
 
     ``before``/``after``: ``(4, 3)`` feet before and after the step, ``leg`` the moving
-    limb (1..4). When the intersection is empty the target falls back to the centroid of
-    the shrunk triangle ∩ the circles of the three stance feet, then of the shrunk
-    triangle, then of the triangle itself; ``empty`` says the fallback was used.
+    limb (1..4). With ``vertical_offset`` ``(5,)`` (the four feet now and the landing, each
+    off its nominal height, m) and ``vertical_range``, each circle is shrunk to the radius
+    its limb has at that vertical offset (``reach_model.effective_range_radius``): a circle
+    taken at nominal height on flat ground says yes to feet far above or below it. When the
+    intersection is empty the target falls back to the centroid of the shrunk triangle ∩
+    the circles of the three stance feet, then of the shrunk triangle, then of the triangle
+    itself; ``empty`` says the fallback was used.
     """
     stay = [i for i in range(4) if i != leg - 1]
     triangle = polygon_of(before[stay, :2])
@@ -80,7 +105,9 @@ def torso_target(
     feet = np.vstack([before[:, :2], after[leg - 1, :2]])
     limbs = np.array([1, 2, 3, 4, leg])
     centres = range_circle_centres(feet, limbs, yaw, base_state)
-    radii = np.asarray(range_radius)[limbs - 1]
+    radii = np.asarray(range_radius, dtype=np.float64)[limbs - 1]
+    if vertical_offset is not None and vertical_range is not None:
+        radii = effective_range_radius(radii, vertical_offset, vertical_range)
     circles = [
         Point(*c).buffer(float(r), quad_segs=CIRCLE_SEGMENTS // 4)
         for c, r in zip(centres, radii, strict=True)

@@ -1,18 +1,24 @@
-"""Torso rotation at each torso waypoint (the report's future work, section 2.6).
+"""Torso height and rotation at each torso waypoint (the report's future work, section 2.6).
 
 The report gave its IK solver only the torso position and left the rotation free, which
-makes the torso jump when the solver's feasible manifold disappears. Two modes:
+makes the torso jump when the solver's feasible manifold disappears, and it put the torso
+at the terrain under it plus the nominal height, whatever the feet: on terraces and beside
+raised blocks a limb then needed more than its full reach (issue 15). ``TorsoPose`` chooses
+the height and the attitude together, from the feet the waypoint serves:
 
-- ``fixed`` (the report's behaviour, made deterministic): roll = pitch = 0, yaw = the
-  heading the stance suggests.
-- ``optimise``: roll, pitch and yaw that maximise the limbs' cumulative remaining range,
-  subject to a bound on the change from the previous waypoint (the gait then spreads the
-  change over the shift so each tick stays within ``max_rate`` rad/s).
+- every candidate (z, roll, pitch, yaw) is scored by each served limb's slack inside its
+  reach band (``quadnav.robot.reach_model``: the hip-to-wrist distance the IK reaches along
+  that direction, sampled from the kinematic model), a smooth minimum over the limbs, and
+  by the torso's and shoulders' clearance above the terrain near them;
+- ``TorsoRotation`` holds the attitude's bounds: ``fixed`` (the report's, made
+  deterministic) keeps roll = pitch = 0 and yaw = the heading the stance suggests;
+  ``optimise`` searches roll, pitch and yaw within bounds on the tilt, the yaw offset and
+  the change from the previous waypoint (the gait then spreads the change over the shift
+  so each tick stays within ``max_rate`` rad/s).
 
-A limb's remaining range is 1 - |d| with d the foot's offset from its nominal place in the
-torso frame (base state at the nominal height), horizontal components scaled by the limb's
-range radius (``Reach.range_radius``) and the vertical one by ``vertical_range``: 1 with
-the foot in its base state, 0 where the limb runs out of range.
+The earlier model scored rotations by a foot's offset from its nominal place scaled per
+axis (the range radius, a vertical range): an ellipsoid that gave -9.4 deg of roll where
+about -20 deg was best on side slopes. The band replaces it.
 """
 
 from __future__ import annotations
@@ -22,8 +28,10 @@ import numpy as np
 from quadnav.errors import ConfigError
 
 MODES = ("optimise", "fixed")
-GRID_POINTS = 7  # candidates per axis and level of the grid search
-GRID_LEVELS = 4  # refinements: the last grid spacing is the box / 6**4
+POSE_POINTS = 5  # TorsoPose: candidates per axis (z, roll, pitch, yaw) and level: 625 a pass
+POSE_LEVELS = 5  # ... refinements: the last spacing is the box / 4**5 (0.6 mm in 0.6 m)
+HARD_SLACK = 0.02  # metres of band slack every limb keeps: the band's sampling step is 2.5 cm
+HARD_WEIGHT = 10.0  # ... a shortfall from it costs this many times a shortfall from the target
 
 
 def rpy_matrices(rpy: np.ndarray) -> np.ndarray:
@@ -46,28 +54,9 @@ def rpy_matrices(rpy: np.ndarray) -> np.ndarray:
     return m
 
 
-def remaining_range(
-    rpy: np.ndarray,
-    centre: np.ndarray,
-    feet: np.ndarray,
-    limbs: np.ndarray,
-    nominal: np.ndarray,
-    scale: np.ndarray,
-) -> np.ndarray:
-    """``(..., k)`` remaining range of each (foot, limb), torso at ``centre`` with ``rpy (..., 3)``.
-
-    ``nominal`` is ``(4, 3)`` feet in the torso frame, ``scale`` ``(4, 3)`` the per-axis
-    range of each limb. Vectorised over any batch of candidate rotations.
-    """
-    rot = rpy_matrices(rpy)  # (..., 3, 3)
-    rel = np.asarray(feet) - centre  # (k, 3)
-    local = np.einsum("...ji,kj->...ki", rot, rel)  # R^T rel, per candidate
-    d = (local - nominal[limbs - 1]) / scale[limbs - 1]
-    return 1.0 - np.linalg.norm(d, axis=-1)
-
-
 class TorsoRotation:
-    """Chooses the torso's roll, pitch and yaw for a torso waypoint."""
+    """The bounds on the torso's roll, pitch and yaw at a waypoint (``TorsoPose`` searches
+    within them), and the vertical range the support region's circles shrink with."""
 
     def __init__(
         self,
@@ -94,63 +83,135 @@ class TorsoRotation:
         self.max_tilt = float(max_tilt_rad)
         self.max_yaw_offset = float(max_yaw_offset_rad)
         self.max_change = float(max_change_rad)
-        # None: the robot's RobotSpec.vertical_range (robosimian 0.25 m), given to choose()
+        # None: the robot's RobotSpec.vertical_range (robosimian 0.25 m): the vertical offset
+        # at which a range circle of the support region has shrunk to nothing
         self.vertical_range = None if vertical_range is None else float(vertical_range)
         self.smoothness = float(smoothness)
 
+
+class TorsoPose:
+    """Chooses a torso waypoint's height and attitude together, from the feet it serves.
+
+    Every candidate (z, roll, pitch, yaw) is scored by the limbs' reach (``ReachBand``: each
+    limb's hip-to-wrist distance must lie in the band the IK can reach along that
+    direction): each foot the waypoint serves (and each torso point over the terrain) costs
+    its slack's shortfall from ``slack_target``, softened by ``slack_scale``; then the
+    departure from the guessed height, the tilt, and the change from the previous waypoint.
+    A slack below ``HARD_SLACK`` costs ``HARD_WEIGHT`` times more: no prior may push a limb
+    out of its band. A coarse-to-fine grid over the 4-D box, one array pass per level.
+    ``fixed`` rotation keeps roll = pitch = 0 and yaw = heading and chooses the height alone.
+    """
+
+    def __init__(
+        self,
+        rotation: TorsoRotation,
+        height_span: float,
+        height_weight: float,
+        level_weight: float,
+        slack_scale: float,
+        slack_target: float,
+    ) -> None:
+        self.rotation = rotation
+        self.slack_target = float(slack_target)
+        self.height_span = float(height_span)
+        self.height_weight = float(height_weight)
+        self.level_weight = float(level_weight)
+        self.slack_scale = float(slack_scale)
+
+    def slack(self, x, xy, feet, foot_rot, limbs, band) -> np.ndarray:
+        """``(..., k)`` band slack of each served foot for candidates ``x (..., 4)``."""
+        from quadnav.robot.reach_model import band_slack, hip_wrist_vectors
+
+        pos = np.concatenate([np.broadcast_to(xy, x.shape[:-1] + (2,)), x[..., :1]], axis=-1)
+        v = hip_wrist_vectors(pos, rpy_matrices(x[..., 1:]), feet, foot_rot, band, limbs)
+        return band_slack(v, band, limbs)
+
     def choose(
         self,
-        centre: np.ndarray,
+        xy: np.ndarray,
+        z_guess: float,
         heading: float,
-        previous: np.ndarray,
+        previous: np.ndarray | None,
         feet: np.ndarray,
+        foot_rot: np.ndarray,
         limbs: np.ndarray,
-        base_state: np.ndarray,
-        nominal_height: float,
-        range_radius: np.ndarray,
-        vertical_range: float | None = None,
-    ) -> np.ndarray:
-        """Roll, pitch, yaw ``(3,)`` for the torso at ``centre`` ``(3,)``.
+        band,
+        body: np.ndarray | None = None,
+        ground: np.ndarray | None = None,
+    ) -> tuple[float, np.ndarray, float]:
+        """``(z, rpy (3,), min slack)`` for the torso over ``xy`` serving ``feet (k, 3)`` with
+        foot rotations ``foot_rot (k, 3, 3)`` on ``limbs (k,)``.
 
-        ``feet`` ``(k, 3)`` with their ``limbs`` (1..4) are every foot position the torso
-        must serve at this waypoint (the stance now and the moving foot's landing);
-        ``previous`` is the last waypoint's roll, pitch, yaw (yaw unwrapped near heading).
-        ``vertical_range`` is the robot's, used when the config's is None (neither: the
-        report robot's 0.25 m scaled by ``nominal_height``, 0.25 at 0.65 m).
+        The height is searched within ``z_guess`` +- ``height_span``; ``previous`` is the
+        last waypoint's (z, roll, pitch, yaw) (None for the start: attitude bounded only by
+        the tilt and yaw limits). ``body`` ``(p, 3)`` are points of the torso and shoulders
+        (torso frame) that must stay above ``ground`` ``(p,)`` (the terrain near each, plus
+        the clearance wanted): their heights above it count as slack too, so the torso
+        does not sink onto a step edge to ease a stretched limb.
         """
-        if self.mode == "fixed":
-            return np.array([0.0, 0.0, heading])
-        nominal = np.column_stack([base_state, np.full(4, -nominal_height)])
-        vertical = self.vertical_range or vertical_range or 0.25 / 0.65 * nominal_height
-        scale = np.column_stack([range_radius, range_radius, np.full(4, vertical)])
-        prev = np.array(previous, dtype=np.float64)
-        prev[2] = heading + np.angle(np.exp(1j * (prev[2] - heading)))  # unwrap next to heading
-        lo = np.maximum(
-            prev - self.max_change, [-self.max_tilt, -self.max_tilt, heading - self.max_yaw_offset]
+        rot = self.rotation
+        fixed = rot.mode == "fixed"
+        if previous is None:
+            prev = np.array([z_guess, 0.0, 0.0, heading])
+            change = np.inf
+        else:
+            prev = np.array(previous, dtype=np.float64)
+            prev[3] = heading + np.angle(np.exp(1j * (prev[3] - heading)))
+            change = rot.max_change
+        lo = np.array(
+            [
+                z_guess - self.height_span,
+                max(prev[1] - change, -rot.max_tilt),
+                max(prev[2] - change, -rot.max_tilt),
+                max(prev[3] - change, heading - rot.max_yaw_offset),
+            ]
         )
-        hi = np.minimum(
-            prev + self.max_change, [self.max_tilt, self.max_tilt, heading + self.max_yaw_offset]
+        hi = np.array(
+            [
+                z_guess + self.height_span,
+                min(prev[1] + change, rot.max_tilt),
+                min(prev[2] + change, rot.max_tilt),
+                min(prev[3] + change, heading + rot.max_yaw_offset),
+            ]
         )
-        hi = np.maximum(hi, lo)  # a heading turn larger than max_change: stay as close as allowed
-        x0 = np.clip([prev[0], prev[1], heading], lo, hi)
+        hi = np.maximum(hi, lo)  # a turn larger than max_change: stay as close as allowed
+        if fixed:
+            lo[1:] = hi[1:] = [0.0, 0.0, heading]
+        x0 = np.clip([z_guess, prev[1], prev[2], heading], lo, hi)
+        smooth = rot.smoothness if previous is not None else 0.0
 
-        def cost(x: np.ndarray) -> np.ndarray:  # (..., 3) candidates -> (...,)
-            r = remaining_range(x, centre, feet, limbs, nominal, scale)
-            # cumulative range, with a soft barrier that keeps any single limb off its limit
-            barrier = np.sum(np.exp(-20.0 * r), axis=-1)
-            change = np.sum((x - prev) ** 2, axis=-1)
-            return -np.sum(r, axis=-1) + barrier + self.smoothness * change
+        def cost(x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+            s = self.slack(x, xy, feet, foot_rot, limbs, band)
+            if body is not None:
+                # world z of each body point: z + (R p)_z, the third row of R
+                rz = rpy_matrices(x[..., 1:])[..., 2, :]
+                s = np.concatenate([s, x[..., :1] + rz @ body.T - ground], axis=-1)
+            d = x - prev
+            # a soft hinge per limb: slack beyond the target is worth nothing (the height
+            # and attitude then stay near their priors), a limb short of it costs about
+            # its shortfall, so the tightest limbs decide
+            tau = self.slack_scale
+            c = tau * np.sum(np.logaddexp(0.0, (self.slack_target - s) / tau), axis=-1)
+            c = c + HARD_WEIGHT * tau * np.sum(np.logaddexp(0.0, (HARD_SLACK - s) / tau), axis=-1)
+            c = c + smooth * np.sum(d[..., 1:] ** 2, axis=-1)
+            c = c + self.height_weight * (x[..., 0] - z_guess) ** 2
+            c = c + self.level_weight * np.sum(x[..., 1:3] ** 2, axis=-1)
+            return c, s.min(axis=-1)
 
-        # coarse-to-fine grid search inside the bounds: vectorised, deterministic, and the
-        # bound on the change is exact (no solver can step outside the box)
         best, half = x0, (hi - lo) / 2.0
-        centre_box = (lo + hi) / 2.0
-        for level in range(GRID_LEVELS):
-            mid = centre_box if level == 0 else best
-            axes = [np.linspace(mid[i] - half[i], mid[i] + half[i], GRID_POINTS) for i in range(3)]
-            grid = np.stack(np.meshgrid(*axes, indexing="ij"), -1).reshape(-1, 3)
+        mid = (lo + hi) / 2.0
+        for level in range(POSE_LEVELS):
+            centre = mid if level == 0 else best
+            axes = [
+                np.linspace(centre[i] - half[i], centre[i] + half[i], POSE_POINTS)
+                if half[i] > 0
+                else np.array([centre[i]])
+                for i in range(4)
+            ]
+            grid = np.stack(np.meshgrid(*axes, indexing="ij"), -1).reshape(-1, 4)
             grid = np.clip(np.vstack([grid, best]), lo, hi)
-            values = cost(grid)
+            values, _ = cost(grid)
             best = grid[int(np.argmin(values))]
-            half = half * 2.0 / (GRID_POINTS - 1)
-        return best
+            half = half * 2.0 / (POSE_POINTS - 1)
+        _, slack = cost(best[None])
+        return float(best[0]), best[1:].copy(), float(slack[0])

@@ -33,7 +33,7 @@ if TYPE_CHECKING:
 
 log = logging.getLogger(__name__)
 
-VERSION = 1  # bump when the sampling changes, to invalidate cached files
+VERSION = 2  # bump when the sampling changes, to invalidate cached files
 N_AZIMUTH = 24  # directions around the hip (torso frame): every 15 degrees
 N_ELEVATION = 9  # elevations from straight down to ELEVATION_SPAN[1]
 ELEVATION_SPAN = (-np.pi / 2, np.pi / 12)  # rad: feet are below their hips
@@ -87,22 +87,27 @@ def hip_wrist_vectors(
     feet: np.ndarray,
     foot_rot: np.ndarray,
     band: ReachBand,
+    limbs: np.ndarray | None = None,
 ) -> np.ndarray:
-    """``(..., 4, 3)`` hip-to-wrist vectors in the torso frame, for torsos at ``torso_pos``
-    ``(..., 3)`` turned by ``torso_rot`` ``(..., 3, 3)``, sole points ``feet`` ``(..., 4, 3)``
-    and foot link rotations ``foot_rot`` ``(..., 4, 3, 3)`` (world; broadcast)."""
+    """``(..., k, 3)`` hip-to-wrist vectors in the torso frame, for torsos at ``torso_pos``
+    ``(..., 3)`` turned by ``torso_rot`` ``(..., 3, 3)``, sole points ``feet`` ``(..., k, 3)``
+    with foot link rotations ``foot_rot`` ``(..., k, 3, 3)`` (world; broadcast), served by
+    ``limbs`` ``(k,)`` (1..4; default 1, 2, 3, 4)."""
+    limbs = np.arange(1, 5) if limbs is None else np.asarray(limbs)
     wrist = feet + band.sole_offset * np.array([0.0, 0.0, 1.0]) + foot_rot @ band.wrist
     rel = wrist - np.asarray(torso_pos)[..., None, :]  # world, from the torso centre
     local = np.einsum("...ji,...kj->...ki", torso_rot, rel)  # R^T rel
-    return local - band.hip
+    return local - band.hip[limbs - 1]
 
 
-def band_slack(vectors: np.ndarray, band: ReachBand) -> np.ndarray:
-    """``(..., 4)``: how far inside its band each hip-to-wrist vector ``(..., 4, 3)`` (torso
-    frame) is, min(d - low, high - d) in metres with the band read (bilinearly) along the
-    vector's direction; negative outside the band or towards an unreachable direction."""
+def band_slack(vectors: np.ndarray, band: ReachBand, limbs: np.ndarray | None = None) -> np.ndarray:
+    """``(..., k)``: how far inside its band each hip-to-wrist vector ``(..., k, 3)`` (torso
+    frame, limb ``limbs[j]``, default 1..4) is, min(d - low, high - d) in metres with the
+    band read bilinearly along the vector's direction; negative outside the band or towards
+    a direction the limb cannot reach at all."""
     v = np.asarray(vectors, dtype=np.float64)
     d = np.linalg.norm(v, axis=-1)
+    limbs = np.arange(1, 5) if limbs is None else np.asarray(limbs)
     az = np.arctan2(v[..., 1], v[..., 0])
     el = np.arcsin(np.clip(v[..., 2] / np.maximum(d, 1e-12), -1.0, 1.0))
     a, e = band.azimuth, band.elevation
@@ -113,7 +118,7 @@ def band_slack(vectors: np.ndarray, band: ReachBand) -> np.ndarray:
     ia, ie = np.floor(fa).astype(int), np.floor(fe).astype(int)
     wa, we = fa - ia, fe - ie
     ia1 = (ia + 1) % len(a)
-    limb = np.broadcast_to(np.arange(4), d.shape)
+    limb = np.broadcast_to(limbs - 1, d.shape)
 
     def lookup(table: np.ndarray) -> np.ndarray:
         t00, t10 = table[limb, ia, ie], table[limb, ia1, ie]
@@ -134,14 +139,9 @@ def reach_band(model: RobotModel) -> ReachBand:
     if path is not None and path.exists():
         try:
             with np.load(path) as data:
-                band = ReachBand(
-                    data["hip"],
-                    data["wrist"],
-                    float(data["sole_offset"]),
-                    data["low"],
-                    data["high"],
-                    data["nominal"],
-                )
+                values = {k: data[k] for k in ReachBand.__dataclass_fields__}
+            values["sole_offset"] = float(values["sole_offset"])
+            band = ReachBand(**values)
         except (OSError, KeyError, ValueError) as exc:
             log.warning("ignoring unreadable reach band cache %s: %s", path, exc)
     if band is None:

@@ -23,7 +23,7 @@ def test_torso_target_inside_support_triangle_for_every_step_of_the_flat_world(r
     world, maps = flat
     plan = straight_crawl(maps.height, robot.spec.base_state, world.start, 7.0)
     gait = CrawlGait()
-    points = gait.waypoints(plan, maps, robot.spec, robot.reach)
+    points = gait.waypoints(plan, maps, robot)
     assert len(points) == plan.n_steps + 2  # start, one per step, settle
     for point in points[1:-1]:
         stay = [i for i in range(4) if i != point.leg - 1]
@@ -31,7 +31,9 @@ def test_torso_target_inside_support_triangle_for_every_step_of_the_flat_world(r
         assert not point.target.empty
         margin = stability_margins(point.centre[None, :2], triangle)[0]
         assert margin >= robot.spec.support_margin - 1e-9, point.step  # gait null: the robot
-        assert point.centre[2] == pytest.approx(robot.spec.nominal_height)
+        # flat ground: the height chosen from the feet stays near the nominal height (a
+        # torso shifted towards the support triangle sinks a little to ease the far limb)
+        assert point.centre[2] == pytest.approx(robot.spec.nominal_height, abs=0.05)
     # the settle puts the torso back over the final stance, 7 m down the road
     assert points[-1].centre[0] == pytest.approx(world.start[0] + 7.0, abs=1e-6)
 
@@ -92,9 +94,12 @@ def test_infeasible_step_counts_ik_failures_and_does_not_raise(robot, flat):
     failures = ~motion.ik_ok
     assert failures.sum() > 0
     assert failures[motion.step_index < k].sum() == 0  # the steps before it were fine
-    # a failed tick keeps the previous configuration
-    i = int(np.argmax(failures))
-    np.testing.assert_array_equal(motion.joints[i], motion.joints[i - 1])
+    # a failed tick takes the solver's best effort: the stance feet stay on their footholds
+    # (keeping the previous joints while the torso moved on dragged them through the ground)
+    for i in np.flatnonzero(failures)[::25]:
+        fk = robot.foot_positions(motion.torso[i], motion.joints[i])
+        stay = [j for j in range(4) if j != leg - 1]
+        np.testing.assert_allclose(fk[stay], motion.feet[i][stay], atol=2e-3)
     assert any("empty support region" in f for f in motion.flags)
 
 

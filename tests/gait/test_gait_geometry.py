@@ -21,7 +21,7 @@ from quadnav.gait.support_region import (
     stability_margins,
     torso_target,
 )
-from quadnav.gait.swing import clearance_height, swing_arc
+from quadnav.gait.swing import ACROSS, LIFT, LOWER, lift_clearance, lifted_arc, swing_arc
 
 BASE = np.array([[0.67, 0.61], [0.67, -0.61], [-0.67, -0.61], [-0.67, 0.61]])
 
@@ -51,15 +51,34 @@ def test_swing_arc_is_the_reports_formula_with_h_per_metre():
     np.testing.assert_allclose(arc[:, 2], z, atol=1e-12)
 
 
-def test_clearance_raises_the_apex_over_a_bump():
+def test_lifted_arc_goes_straight_up_across_and_straight_down():
+    p0, pf = np.array([0.3, 0.2, 0.0]), np.array([0.475, 0.2, 0.1])
+    tau = np.linspace(0, 1, 201)
+    arc, phase = lifted_arc(p0, pf, 0.12, tau)
+    np.testing.assert_allclose(arc[0], p0, atol=1e-12)
+    np.testing.assert_allclose(arc[-1], pf, atol=1e-12)
+    assert list(np.unique(phase)) == [LIFT, ACROSS, LOWER]
+    assert np.all(np.diff(phase) >= 0)  # one lift, one crossing, one descent
+    # no sideways motion while lifting or lowering, no height change while crossing
+    assert np.abs(arc[phase == LIFT, :2] - p0[:2]).max() < 1e-12
+    assert np.abs(arc[phase == LOWER, :2] - pf[:2]).max() < 1e-12
+    assert np.abs(arc[phase == ACROSS, 2] - 0.22).max() < 1e-9  # higher foothold + lift
+    assert arc[:, 2].max() == pytest.approx(0.22)
+
+
+def test_lift_clears_the_terrain_within_the_foot_radius_and_is_bounded():
     p0, pf = np.zeros(3), np.array([0.2, 0.0, 0.0])
-    t = np.linspace(0, 1, 51)
-    ground = np.where(np.abs(t - 0.5) < 0.1, 0.15, 0.0)
-    h = clearance_height(p0, pf, 0.08, ground, t, clearance=0.05, max_height=0.4)
-    arc = swing_arc(p0, pf, h, t)
-    inner = (t > 0.15) & (t < 0.85)
-    assert np.all(arc[inner, 2] >= ground[inner] + 0.05 - 1e-9)
-    assert clearance_height(p0, pf, 0.08, np.zeros_like(t), t, 0.03, 0.4) == 0.08
+    # flat: the report's apex, step height above the chord's midpoint
+    assert lift_clearance(p0, pf, 0.08, np.zeros(11), 0.05, 0.4) == pytest.approx(0.08)
+    # a bump 0.15 m high near the path: crossed 0.05 m above it
+    assert lift_clearance(p0, pf, 0.08, np.r_[np.zeros(5), 0.15, np.zeros(5)], 0.05, 0.4) == (
+        pytest.approx(0.20)
+    )
+    # a step down 0.3 m: no first climb of a full step height above the higher foothold
+    low = np.array([0.2, 0.0, -0.3])
+    assert lift_clearance(p0, low, 0.12, np.zeros(11), 0.05, 0.4) == pytest.approx(0.05)
+    # never above max_height
+    assert lift_clearance(p0, pf, 0.08, np.full(11, 1.0), 0.05, 0.3) == pytest.approx(0.3)
 
 
 def test_foot_normal_on_a_plane_of_known_slope():
@@ -163,24 +182,29 @@ def test_rpy_matrices_match_scipy():
     )
 
 
-def test_rotation_optimiser_levels_the_torso_over_tilted_feet():
-    from quadnav.gait.torso_rotation import TorsoRotation, remaining_range
+def test_torso_pose_rolls_with_a_side_slope_and_bounds_the_change(robot):
+    from quadnav.gait.torso_rotation import TorsoPose, TorsoRotation
+    from quadnav.robot.reach_model import reach_band
 
-    pitch = 0.15  # the feet lie on a plane pitched down towards +x (front lower)
-    feet = np.column_stack([BASE, -0.65 * np.ones(4)])
-    feet = Rotation.from_euler("y", pitch).apply(feet)
+    band = reach_band(robot)
+    roll = 0.45  # the feet lie on a plane rolled 26 deg about the heading
+    tilt = Rotation.from_euler("x", roll)
+    feet = tilt.apply(np.column_stack([BASE, -0.65 * np.ones(4)]))
+    rots = np.broadcast_to(tilt.as_matrix(), (4, 3, 3))
     limbs = np.arange(1, 5)
-    opt = TorsoRotation("optimise", max_change_rad=0.3, smoothness=0.0)
-    rpy = opt.choose(np.zeros(3), 0.0, np.zeros(3), feet, limbs, BASE, 0.65, np.full(4, 0.3))
-    np.testing.assert_allclose(rpy, [0.0, pitch, 0.0], atol=5e-3)
-    nominal = np.column_stack([BASE, np.full(4, -0.65)])
-    scale = np.column_stack([np.full((4, 2), 0.3), np.full(4, 0.25)])
-    assert remaining_range(rpy, np.zeros(3), feet, limbs, nominal, scale).min() > 0.95
+
+    def pose(rotation: TorsoRotation, previous=None):
+        chooser = TorsoPose(rotation, 0.3, 4.0, 0.1, 0.01, 0.3)  # a target no pose meets
+        return chooser.choose(np.zeros(2), 0.0, 0.0, previous, feet, rots, limbs, band)
+
+    _, level, level_slack = pose(TorsoRotation("fixed"))
+    np.testing.assert_allclose(level, [0.0, 0.0, 0.0])
+    _, rpy, slack = pose(TorsoRotation("optimise", max_change_rad=0.5, smoothness=0.0))
+    # the torso rolls most of the way with the feet (the range-ellipsoid model gave about
+    # half the roll that was best), and every limb gains reach
+    assert 0.25 < rpy[0] < roll and abs(rpy[1]) < 0.02 and abs(rpy[2]) < 0.02
+    assert slack > level_slack + 0.04
     # the change per waypoint is bounded
     small = TorsoRotation("optimise", max_change_rad=0.05, smoothness=0.0)
-    rpy = small.choose(np.zeros(3), 0.0, np.zeros(3), feet, limbs, BASE, 0.65, np.full(4, 0.3))
-    assert rpy[1] == pytest.approx(0.05)
-    fixed = TorsoRotation("fixed").choose(
-        np.zeros(3), 0.3, np.zeros(3), feet, limbs, BASE, 0.65, np.full(4, 0.3)
-    )
-    np.testing.assert_allclose(fixed, [0, 0, 0.3])
+    _, rpy, _ = pose(small, previous=np.zeros(4))
+    assert rpy[0] == pytest.approx(0.05)
