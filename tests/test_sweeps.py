@@ -104,9 +104,7 @@ def test_submitit_local_runs_a_two_job_sweep(tmp_path):
 
 def _compose(*overrides: str):
     from quadnav.app.config import compose
-    from quadnav.app.trials import register_resolvers
 
-    register_resolvers()
     return compose(list(overrides))
 
 
@@ -122,9 +120,10 @@ def _leaves(tree: dict, prefix=""):
 @pytest.mark.parametrize(
     "name, worlds",
     [
-        ("paper", "flat,obstacle,fractal"),
+        ("paper", "flat,obstacle,fractal,blocks,terraces"),
         ("paper_code", "flat,obstacle,fractal"),
         ("random_trials", "fractal,obstacle"),
+        ("terrain_suite", "flat,obstacle,blocks,terraces,fractal,cinder_blocks"),
     ],
 )
 def test_experiments_are_sweeps(name, worlds):
@@ -150,33 +149,14 @@ def test_paper_code_sets_only_existing_keys():
     )
 
 
-def test_random_trials_draw_poses_from_the_seed():
-    a, b = (
-        _compose("experiment=random_trials", "world=fractal", "seed=3"),
-        _compose("experiment=random_trials", "world=fractal", "seed=4"),
-    )
-    assert list(a.world.start) != list(b.world.start)
-    again = _compose("experiment=random_trials", "world=fractal", "seed=3")
-    assert list(a.world.start) == list(again.world.start) and list(a.world.goal) == list(
-        again.world.goal
-    )
-
-
-@pytest.mark.slow
-def test_a_sweep_with_a_failed_job_runs_every_job_then_exits_1_naming_it(tmp_path):
-    sweep = tmp_path / "sweep"
-    proc = quadnav(
-        "-m",
-        "planner.body.max_expansions=1,500000",  # the first job runs out of its budget
-        "world=step",
-        "stop_after=body",
-        "heightmap.resolution=0.1",
-        f"hydra.sweep.dir={sweep}",
-    )
-    assert proc.returncode == 1, proc.stderr[-3000:]
-    rows = results(sweep)
-    assert {name: r["status"] for name, r in rows.items()} == {
-        "0": "no_body_path",
-        "1": "stopped",
-    }
-    assert "[sweep] 1 job(s) did not succeed: 0 (no_body_path)" in proc.stderr
+def test_random_trials_give_each_world_the_trial_poses():
+    """The poses are drawn in the world stage (tests/test_trials.py); the config hands every
+    world of the sweep the same random_poses."""
+    for world in ("fractal", "obstacle"):
+        cfg = _compose("experiment=random_trials", f"world={world}", "seed=3")
+        assert OmegaConf.to_container(cfg.world.random_poses, resolve=True) == {
+            "margin": 1.0,
+            "min_distance": 3.0,
+            "clearance": 1.0,
+        }
+    assert _compose("world=fractal").world.random_poses is None

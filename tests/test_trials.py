@@ -1,15 +1,17 @@
-"""experiment=random_trials: poses clear of obstacles, the obstacle layout from the seed, and
-the drawn poses in result.json."""
+"""experiment=random_trials and the terrain suite's flat world: start and goal drawn from the
+seed as a plain step of the world stage (``world.random_poses``, quadnav.world.poses), clear
+of obstacles, the obstacle layout from the seed, and the drawn poses in result.json."""
 
 from __future__ import annotations
 
 import json
 
+import numpy as np
 import pytest
 
 from quadnav.app.config import build, compose
-from quadnav.app.trials import clearance_to, obstacle_footprints, trial_poses, world_generator
 from quadnav.errors import ConfigError
+from quadnav.world.poses import RandomPoses, clearance_to, trial_poses
 from quadnav.world.world import WorldGenerator
 
 REGION = (0.0, 0.0, 10.0, 6.0)
@@ -36,56 +38,74 @@ def test_poses_stand_clear_of_footprints():
 
 
 def test_no_room_is_a_config_error():
-    with pytest.raises(ConfigError, match="trial.clearance"):
+    with pytest.raises(ConfigError, match="world.random_poses.min_distance or .clearance"):
         trial_poses(0, REGION, footprints=[(0.0, 0.0, 10.0, 6.0)], clearance=1.0, tries=50)
+    with pytest.raises(ConfigError, match=r"world.random_poses.margin='x': must be a number"):
+        RandomPoses.from_mapping({"margin": "x"})
+    with pytest.raises(ConfigError, match="unknown keys"):
+        RandomPoses.from_mapping({"spread": 1.0})
+
+
+def _world(*overrides):
+    cfg = compose(list(overrides))
+    gen = build(cfg.world, WorldGenerator, "world")
+    return cfg, gen, gen.build()
 
 
 def test_fixed_obstacle_world_poses_clear_of_its_boxes():
+    starts = set()
     for seed in range(5):
-        cfg = compose(
-            [
-                "experiment=random_trials",
-                "world=obstacle",
-                "trial.obstacle_layout=fixed",
-                f"seed={seed}",
-            ]
+        cfg, gen, world = _world(
+            "experiment=random_trials",
+            "world=obstacle",
+            "trial.obstacle_layout=fixed",
+            f"seed={seed}",
         )
         assert cfg.world.layout == "fixed"
-        gen = build(cfg.world, WorldGenerator, "world")
         feet = list(gen.footprints().values())
         assert len(feet) == 3
-        for pose in (cfg.world.start, cfg.world.goal):
-            assert clearance_to(list(pose)[:2], feet) >= float(cfg.trial.clearance)
+        for pose in (world.start, world.goal):
+            assert clearance_to(pose[:2], feet) >= cfg.trial.poses.clearance
+        starts.add(world.start)
+    assert len(starts) == 5  # every seed draws its own
 
 
 def test_random_trials_obstacle_world_is_laid_out_from_the_seed():
     layouts = []
     for seed in range(5):
-        cfg = compose(["experiment=random_trials", "world=obstacle", f"seed={seed}"])
+        cfg, gen, world = _world("experiment=random_trials", "world=obstacle", f"seed={seed}")
         assert cfg.world.layout == "random"
-        gen = build(cfg.world, WorldGenerator, "world")
-        world = gen.build()  # the layout exists for the drawn poses
         feet = list(gen.footprints().values())
         for pose in (world.start, world.goal):
             assert clearance_to(pose[:2], feet) >= gen.pose_clearance
         layouts.append(feet)
     assert len({json.dumps(f) for f in layouts}) == 5
     # the plain obstacle world is unchanged by all this
-    assert compose(["world=obstacle"]).world.layout == "fixed"
+    _, _, plain = _world("world=obstacle")
+    assert plain.start == (1.5, 3.0, 0.0) and plain.goal == (8.5, 3.0, 0.0)
 
 
-def test_footprints_of_a_world_without_obstacles():
-    cfg = compose(["experiment=random_trials", "world=flat", "seed=1"])
-    gen = world_generator({k: cfg.world[k] for k in cfg.world if k not in ("start", "goal")})
-    assert obstacle_footprints(gen) == []
+def test_terrain_suite_flat_world_draws_poses_7_m_apart():
+    drawn = []
+    for seed in range(10):
+        _, _, world = _world("experiment=terrain_suite", "world=flat", f"seed={seed}")
+        d = np.hypot(world.goal[0] - world.start[0], world.goal[1] - world.start[1])
+        assert d >= 7.0
+        drawn.append(world.start)
+    assert len(set(drawn)) == 10
+    _, _, again = _world("experiment=terrain_suite", "world=flat", "seed=3")
+    assert again.start == drawn[3]  # seeded
 
 
 def test_result_row_carries_the_drawn_poses(tmp_path):
     from quadnav.app.runner import run
 
-    cfg = compose(["experiment=random_trials", "world=obstacle", "seed=2", "stop_after=world"])
-    row = run(cfg, tmp_path / "run")
+    cfg, _, world = _world("experiment=random_trials", "world=obstacle", "seed=2")
+    row = run(
+        compose(["experiment=random_trials", "world=obstacle", "seed=2", "stop_after=world"]),
+        tmp_path / "run",
+    )
     assert row["status"] == "stopped"
     saved = json.loads((tmp_path / "run" / "result.json").read_text())
-    assert saved["world_start"] == pytest.approx(list(cfg.world.start))
-    assert saved["world_goal"] == pytest.approx(list(cfg.world.goal))
+    assert saved["world_start"] == pytest.approx(list(world.start))
+    assert saved["world_goal"] == pytest.approx(list(world.goal))

@@ -5,16 +5,15 @@
 #   quadnav experiment=random_trials                        (20 trials per world type)
 #   quadnav experiment=random_trials 'seed=range(100)'      (100)
 # The table then gives, per world type, the success rate and each metric's mean and std.
-# Poses stand clear of the world's obstacles (quadnav.app.trials); the obstacle world lays its
-# boxes out from the seed around them (world.layout=random, see quadnav.world.obstacle).
+# Poses stand clear of the world's obstacles; the obstacle world lays its boxes out from the
+# seed around them (world.layout=random, see quadnav.world.obstacle). Both are plain, seeded
+# steps of the world stage (world.random_poses, quadnav.world.poses).
 trial:
-  margin: 1.0                    # poses at least this far inside world.region (metres)
-  min_distance: 3.0              # start and goal at least this far apart (metres)
-  clearance: 1.0                 # poses this far from every obstacle footprint: robosimian's feet lie 0.91 m from its centre, plus the 0.05 m foot (metres)
+  poses:                         # each world's random_poses (conf/world/*.yaml read trial.poses)
+    margin: 1.0                  # poses at least this far inside world.region (metres)
+    min_distance: 3.0            # start and goal at least this far apart (metres)
+    clearance: 1.0               # poses this far from every obstacle footprint: robosimian's feet lie 0.91 m from its centre, plus the 0.05 m foot (metres)
   obstacle_layout: random        # world=obstacle places its boxes from the seed (fixed: the built-in layout)
-world:
-  start: ${trial_pose:start,${seed},${world.region},${trial.margin},${trial.min_distance},${trial.clearance}}
-  goal: ${trial_pose:goal,${seed},${world.region},${trial.margin},${trial.min_distance},${trial.clearance}}
 hydra:
   mode: MULTIRUN
   sweeper:
@@ -29,8 +28,6 @@ hydra:
       override_dirname:
         exclude_keys: [experiment]
   callbacks:
-    trial_resolvers:             # registers ${trial_pose:...} wherever a job runs
-      _target_: quadnav.app.trials.TrialResolvers
     report:
       _target_: quadnav.app.progress.SweepReport
       by: [world]                # success rate and the metrics' distribution per world type

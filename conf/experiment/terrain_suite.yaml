@@ -11,7 +11,10 @@
 # the sweep directory as terrain_suite.md; results/terrain_suite.md is the committed copy.
 trial:
   obstacle_layout: random        # world=obstacle lays its boxes out from the seed
-  flat_poses: random             # world=flat draws its start and goal from the seed
+  flat_poses:                    # world=flat draws its start and goal from the seed (world.random_poses)
+    margin: 1.0                  # at least this far inside the region (metres)
+    min_distance: 7.0            # at least this far apart, like every other world's (metres)
+    clearance: 0.0               # (a plane has no obstacles)
 trace:
   rate_hz: 10                    # a sweep keeps small traces (60 runs)
 hydra:

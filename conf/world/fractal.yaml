@@ -22,3 +22,6 @@ spacing: 0.05            # distance between mesh vertices (metres)
 flatten_radius: 1.0      # a flat pad within this distance of start and goal (robosimian's feet: 0.91 m) (metres)
 flatten_blend: 1.0       # ... blending smoothly into the noise over this distance (metres)
 pad_height: null         # height of the pads before scaling (metres); null = the noise's mean around each pose
+# null: the start and goal above; {margin, min_distance, clearance}: drawn from `seed` instead
+# (quadnav.world.poses), clear of the obstacles. experiment=random_trials sets trial.poses.
+random_poses: ${oc.select:trial.poses,null}

@@ -17,3 +17,6 @@ boxes:                   # name: {centre: [x, y], size: [sx, sy, sz]} (metres), 
   box_a: {centre: [4.0, 2.6], size: [1.5, 1.5, 0.8]}      # too wide to straddle, too tall to step on
   box_b: {centre: [8.0, 0.9], size: [1.5, 1.5, 0.8]}
   platform: {centre: [6.0, 4.3], size: [2.0, 1.4, 0.08]}  # low: the robot can walk onto it
+# null: the start and goal above; {margin, min_distance, clearance}: drawn from `seed` instead
+# (quadnav.world.poses), clear of the obstacles. experiment=random_trials sets trial.poses.
+random_poses: ${oc.select:trial.poses,null}

@@ -7,8 +7,7 @@
   hands plain values to ``quadnav.pipeline``);
 - ``rows``: a result row's identity columns from the config (choices, overrides, labels);
 - ``overrides``: checking the command line before Hydra runs;
-- ``progress``: sweep progress, the end-of-sweep verdict and report callbacks;
-- ``trials``: the random-trials pose resolver.
+- ``progress``: sweep progress, the end-of-sweep verdict and report callbacks.
 
 Everything else takes plain values (numpy arrays, dataclasses, paths), so a notebook or a
 script can call the stages directly.

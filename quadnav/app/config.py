@@ -155,9 +155,6 @@ def compose(
     ``extra_search_path`` adds a user's config folders, as ``hydra.searchpath`` does on the
     command line.
     """
-    from quadnav.app.trials import register_resolvers
-
-    register_resolvers()  # ${trial_pose:...} (experiment=random_trials) must resolve here too
     overrides = list(overrides)
     if extra_search_path:
         paths = ",".join(

@@ -23,7 +23,8 @@ region (see worlds/README.md).
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
+from typing import Any
 
 import numpy as np
 import trimesh
@@ -52,8 +53,9 @@ class FractalWorld(RegionWorldGenerator):
         flatten_radius: float = 1.0,
         flatten_blend: float = 1.0,
         pad_height: float | None = None,
+        random_poses: Mapping[str, Any] | None = None,
     ) -> None:
-        super().__init__(name, region, start, goal, seed)
+        super().__init__(name, region, start, goal, seed, random_poses)
         if (median_slope_deg is None) == (amplitude is None):
             raise ConfigError(
                 f"world.median_slope_deg={median_slope_deg}, world.amplitude={amplitude}: "

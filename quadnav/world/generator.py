@@ -9,12 +9,14 @@ region.
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
+from typing import Any
 
 import numpy as np
 import trimesh
 
 from quadnav.errors import ConfigError
+from quadnav.world.poses import RandomPoses
 from quadnav.world.world import Pose2, Region, World, WorldGenerator
 
 # How far terrain meshes reach beyond the region, so the rays of the border cells hit the
@@ -50,8 +52,12 @@ class RegionWorldGenerator(WorldGenerator):
         start: Sequence[float] | None,
         goal: Sequence[float] | None,
         seed: int = 0,
+        random_poses: Mapping[str, Any] | None = None,
     ) -> None:
         self.name = str(name)
+        # drawn from the seed instead of start and goal (quadnav.world.poses)
+        self.random_poses = None if random_poses is None else RandomPoses.from_mapping(random_poses)
+        self._drawn: dict[Region, tuple[Pose2, Pose2]] = {}
         try:
             self.seed = int(seed)
         except (TypeError, ValueError):
@@ -70,7 +76,7 @@ class RegionWorldGenerator(WorldGenerator):
         self.goal: Pose2 | None = (
             None if goal is None else number_list(goal, 3, "world.goal", "[x, y, yaw]")
         )  # type: ignore[assignment]
-        if self.region is not None:
+        if self.region is not None and self.random_poses is None:
             # a start or goal outside the region is a config error: say so before any work starts
             World(self.name, [], self.region, *self._poses(self.region))
 
@@ -81,6 +87,18 @@ class RegionWorldGenerator(WorldGenerator):
 
     def obstacles(self, region: Region) -> dict[str, trimesh.Trimesh]:
         return {}
+
+    # ---- random poses (``random_poses``) ---------------------------------------------------
+    def pose_footprints(self, region: Region) -> list[tuple[float, float, float, float]]:
+        """The x-y footprints random poses keep ``clearance`` from: every obstacle's bounds."""
+        return [
+            (m.bounds[0][0], m.bounds[0][1], m.bounds[1][0], m.bounds[1][1])
+            for m in self.obstacles(region).values()
+        ]
+
+    def accept_poses(self, start: list[float], goal: list[float]) -> bool:
+        """Whether this world can be built around drawn poses (a layout placed around them)."""
+        return True
 
     # ---- the World ---------------------------------------------------------------------------
     def build(self) -> World:
@@ -95,7 +113,15 @@ class RegionWorldGenerator(WorldGenerator):
         return self.region
 
     def _poses(self, region: Region) -> tuple[Pose2, Pose2]:
-        """Start and goal; null ones default to the middle of the left and right edges, 15 % in."""
+        """Start and goal: drawn from the seed with ``random_poses``; else as configured, null
+        ones at the middle of the left and right edges, 15 % in."""
+        if self.random_poses is not None:
+            if region not in self._drawn:
+                start, goal = self.random_poses.draw(
+                    self.seed, region, self.pose_footprints(region), self.accept_poses
+                )
+                self._drawn[region] = (tuple(start), tuple(goal))  # type: ignore[assignment]
+            return self._drawn[region]
         xmin, ymin, xmax, ymax = region
         inset, ymid = 0.15 * (xmax - xmin), 0.5 * (ymin + ymax)
         start = self.start if self.start is not None else (xmin + inset, ymid, 0.0)

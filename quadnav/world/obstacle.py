@@ -25,6 +25,7 @@ The same seed, region, start and goal always give the same layout.
 from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
+from typing import Any
 
 import numpy as np
 import trimesh
@@ -71,8 +72,9 @@ class ObstacleWorld(RegionWorldGenerator):
         gap: float = 2.5,
         pose_clearance: float = 1.0,
         walkable_height: float = 0.3,
+        random_poses: Mapping[str, Any] | None = None,
     ) -> None:
-        super().__init__(name, region, start, goal, seed)
+        super().__init__(name, region, start, goal, seed, random_poses)
         if layout not in LAYOUTS:
             raise ConfigError(f"world.layout={layout!r}: must be one of {', '.join(LAYOUTS)}")
         self.layout = str(layout)
@@ -99,7 +101,7 @@ class ObstacleWorld(RegionWorldGenerator):
                 )
             self.boxes[str(key)] = (centre, size)  # type: ignore[assignment]
         self._placed: dict[tuple, dict[str, tuple[float, float]]] = {}
-        if self.layout == "fixed" and self.region is not None:
+        if self.layout == "fixed" and self.region is not None and self.random_poses is None:
             self._check_poses_clear(*self._poses(self.region))
 
     def _check_poses_clear(self, start: Pose2, goal: Pose2) -> None:
@@ -213,6 +215,13 @@ class ObstacleWorld(RegionWorldGenerator):
             cx, cy = cx + OFF_LATTICE, cy + OFF_LATTICE
             out[key] = (cx - sx / 2, cy - sy / 2, cx + sx / 2, cy + sy / 2)
         return out
+
+    # ---- random poses: clear of the fixed boxes, or with a random layout placed around them ----
+    def pose_footprints(self, region: Region) -> list[Footprint]:
+        return [] if self.layout == "random" else list(self.footprints().values())
+
+    def accept_poses(self, start: list[float], goal: list[float]) -> bool:
+        return self.layout == "fixed" or self.random_layout(start, goal) is not None
 
     def terrain(self, region: Region) -> list[trimesh.Trimesh]:
         return [ground_quad(region, TERRAIN_MARGIN)]

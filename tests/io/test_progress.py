@@ -6,9 +6,9 @@ import numpy as np
 import pytest
 
 from quadnav.app.progress import count_jobs, sweep_status
-from quadnav.app.trials import trial_poses
 from quadnav.errors import ConfigError
 from quadnav.io.results import empty_row, write_result
+from quadnav.world.poses import trial_poses
 
 
 def test_count_jobs_of_the_readme_sweep():
@@ -46,9 +46,9 @@ def test_trial_poses_are_seeded_inside_and_apart():
 
 
 def test_trial_poses_reject_impossible_margins():
-    with pytest.raises(ConfigError, match="trial.margin"):
+    with pytest.raises(ConfigError, match="world.random_poses.margin"):
         trial_poses(0, (0, 0, 2, 2), margin=1.5)
-    with pytest.raises(ConfigError, match="trial.min_distance"):
+    with pytest.raises(ConfigError, match="world.random_poses.min_distance"):
         trial_poses(0, (0, 0, 4, 4), margin=1.0, min_distance=5.0)
 
 
