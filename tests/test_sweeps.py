@@ -124,6 +124,7 @@ def _leaves(tree: dict, prefix=""):
         ("paper_code", "flat,obstacle,fractal"),
         ("random_trials", "fractal,obstacle"),
         ("terrain_suite", "flat,obstacle,blocks,terraces,fractal,cinder_blocks"),
+        ("terrain_suite_sim", "flat,obstacle,blocks,terraces,fractal,cinder_blocks"),
     ],
 )
 def test_experiments_are_sweeps(name, worlds):

@@ -314,6 +314,15 @@ def suite_table(df: pd.DataFrame) -> pd.DataFrame:
             ("env_collision_s", "env collision (s)"),
         ):
             row[name] = pd.to_numeric(runs.get(col), errors="coerce").fillna(0).sum()
+        if "sim_fell" in runs and runs["sim_fell"].notna().any():  # replayed in physics
+            replayed = runs[runs["sim_fell"].notna()]
+            row["sim replays"] = len(replayed)
+            row["sim fell"] = int(sum(v is True for v in replayed["sim_fell"]))
+            err = pd.to_numeric(replayed.get("sim_goal_err_m"), errors="coerce").dropna()
+            row["sim goal error median (m)"] = err.median() if len(err) else None
+            row["sim goal error max (m)"] = err.max() if len(err) else None
+            slip = pd.to_numeric(replayed.get("sim_foot_slip_m"), errors="coerce").dropna()
+            row["sim foot slip max (m)"] = slip.max() if len(slip) else None
         rows.append(row)
     out = pd.DataFrame(rows)
     if out.empty:

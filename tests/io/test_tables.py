@@ -183,3 +183,49 @@ def test_paper_table_has_the_reports_columns_and_a_source(tmp_path, capsys):
     assert "`preset=report_like`" in md and "gait.torso_rotation=optimise" in md
     csv = pd.read_csv(d / "paper_table.csv")
     assert "git_commit" in csv.columns and csv["status"].isna().sum() == 3  # the report's rows
+
+
+def test_suite_table_counts_clean_walks_and_sums_defects(tmp_path, capsys):
+    d = tmp_path / "suite"
+    write_result(
+        d / "a",
+        {
+            **good("blocks", seed=0),
+            "map_build_s": 0.2,
+            "sim_fell": False,
+            "sim_goal_err_m": 0.05,
+            "sim_foot_slip_m": 0.01,
+        },
+    )
+    write_result(
+        d / "b",
+        {
+            **row(
+                "blocks",
+                1,
+                status="ik_failure",
+                ik_failures=40,
+                env_collision_s=0.5,
+                map_build_s=0.4,
+            ),
+            "sim_fell": True,
+            "sim_goal_err_m": 1.5,
+            "sim_foot_slip_m": 0.2,
+        },
+    )
+    write_result(d / "c", row("blocks", 2, status="no_step_plan", map_build_s=0.3))
+    write_result(d / "d", good("flat", seed=0))
+    assert main([str(d), "--suite"]) == 0
+    table = pd.read_csv(d / "terrain_suite.csv")
+    blocks = table[table["World"] == "blocks"].iloc[0]
+    assert blocks["runs"] == 3 and blocks["success"] == "33%"
+    assert blocks["failures"] in (
+        "ik_failure x1, no_step_plan x1",
+        "no_step_plan x1, ik_failure x1",
+    )
+    assert blocks["IK-failure ticks"] == 40 and blocks["env collision (s)"] == 0.5
+    assert blocks["maps median (s)"] == pytest.approx(0.3)
+    assert blocks["sim replays"] == 2 and blocks["sim fell"] == 1
+    assert blocks["sim goal error max (m)"] == pytest.approx(1.5)
+    assert list(table["World"]) == ["flat", "blocks"]  # the suite's order
+    assert (d / "terrain_suite.md").read_text().count("| blocks |") == 1
