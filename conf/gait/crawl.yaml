@@ -13,11 +13,11 @@ swing_min_phase: 0.15        # least share of a swing's time for each of lift, c
 height_window: 0.2           # torso_height=terrain: torso height = mean terrain height within this radius, + nominal height (m)
 contact_height: 0.01         # a foot rising straight off (or onto) its foothold is in stance while its sole is within this of the terrain within its radius (m)
 torso_height: reach          # reach | terrain: each waypoint's height chosen with its attitude so every limb it serves is inside its reach band (reach_model), or the report's terrain under the torso + nominal height
-height_span: 0.3             # torso_height=reach: heights searched within the feet's mean height + nominal height +- this (m)
-body_clearance: 0.05         # ... the torso's and shoulders' shapes stay this far above the terrain near them (m), counted with the limbs' slack
+height_span: null            # torso_height=reach: heights searched within the feet's mean height + nominal height +- this (m); null = 0.3 scaled by the nominal height / 0.65 (robosimian 0.3)
+body_clearance: null         # ... the torso's and shoulders' shapes stay this far above the terrain near them (m), counted with the limbs' slack; null = robosimian's 0.05 scaled
 height_weight: 4.0           # ... cost per m^2 of departure from that height, against metres of the limbs' reach slack
 level_weight: 0.1            # ... cost per rad^2 of roll and pitch (a level torso when reach allows)
-slack_target: 0.1            # ... reach slack (m) each served limb (and the torso over the terrain) should keep: less costs its shortfall, more is worth nothing
+slack_target: null           # ... reach slack (m) each served limb (and the torso over the terrain) should keep: less costs its shortfall, more is worth nothing; null = robosimian's 0.1 scaled
 slack_scale: 0.01            # ... softness of that hinge (m)
 torso_rotation: optimise     # optimise | fixed (fixed = roll = pitch = 0, yaw = heading: the report)
 rotation:                    # the torso attitude's bounds (searched when torso_rotation=optimise)

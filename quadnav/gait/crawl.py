@@ -53,6 +53,8 @@ from quadnav.robot.reach_model import reach_band
 
 CSPACE_CHOICES = ("ompl", "none")
 HEIGHT_CHOICES = ("reach", "terrain")
+# robosimian's (0.65 m nominal height) defaults of the nulls, scaled to other robots
+HEIGHT_SPAN, BODY_CLEARANCE, SLACK_TARGET = 0.3, 0.05, 0.1
 BODY_GROUND_RADIUS = 0.1  # metres: a body point keeps clear of the terrain within this of it
 PLANT_RADIUS = 0.01  # metres: a swing foot this close (horizontally) to a foothold is over it
 GROUND_RING = 12  # directions of the ring of points a foot's nearby terrain is sampled on
@@ -119,12 +121,12 @@ class CrawlGait(Gait):
         height_window: float = 0.2,
         contact_height: float = 0.01,
         torso_height: str = "reach",
-        height_span: float = 0.3,
-        body_clearance: float = 0.05,
+        height_span: float | None = None,
+        body_clearance: float | None = None,
         height_weight: float = 4.0,
         level_weight: float = 0.1,
         slack_scale: float = 0.01,
-        slack_target: float = 0.1,
+        slack_target: float | None = None,
         swing_min_phase: float = 0.15,
         torso_rotation: str = "optimise",
         rotation: dict | None = None,
@@ -151,11 +153,11 @@ class CrawlGait(Gait):
             "max_step_height": max_step_height,
             "height_window": height_window,
             "contact_height": contact_height,
-            "height_span": height_span,
-            "body_clearance": body_clearance,
+            "height_span": 0.0 if height_span is None else height_span,  # None: the robot's
+            "body_clearance": 0.0 if body_clearance is None else body_clearance,
             "height_weight": height_weight,
             "level_weight": level_weight,
-            "slack_target": slack_target,
+            "slack_target": 0.0 if slack_target is None else slack_target,
         }
         for key, value in nonneg.items():
             if not (isinstance(value, int | float) and math.isfinite(value) and value >= 0):
@@ -190,18 +192,16 @@ class CrawlGait(Gait):
         self.height_window = float(height_window)
         self.contact_height = float(contact_height)
         self.torso_height = torso_height
-        self.body_clearance = float(body_clearance)
+        # None: robosimian's values (0.3, 0.05, 0.1 m at 0.65 m) scaled by the nominal height
+        self.height_span = None if height_span is None else float(height_span)
+        self.body_clearance = None if body_clearance is None else float(body_clearance)
+        self.slack_target = None if slack_target is None else float(slack_target)
+        self.height_weight = float(height_weight)
+        self.level_weight = float(level_weight)
+        self.slack_scale = float(slack_scale)
         self.swing_min_phase = float(swing_min_phase)
         self.rotation = TorsoRotation(torso_rotation, **(rotation or {}))
         # in terrain mode the height is the terrain's (no span to search): only the attitude
-        self.pose = TorsoPose(
-            self.rotation,
-            height_span if torso_height == "reach" else 0.0,
-            height_weight,
-            level_weight,
-            slack_scale,
-            slack_target,
-        )
         self.cspace_planner = cspace_planner
         self.cspace_cfg = dict(cspace or {})
         self.planner = JointSpacePlanner(**self.cspace_cfg) if cspace_planner == "ompl" else None
@@ -254,6 +254,23 @@ class CrawlGait(Gait):
         ground = self._ground_max(maps, path, radius)
         return lift_clearance(p0, pf, apex, ground, self.swing_clearance, self.max_step_height)
 
+    @staticmethod
+    def _scaled(value: float | None, robosimian: float, spec) -> float:
+        """``value``, or robosimian's (at its 0.65 m nominal height) scaled to the robot."""
+        return float(value) if value is not None else robosimian / 0.65 * spec.nominal_height
+
+    def _pose(self, spec) -> TorsoPose:
+        """The height-and-attitude chooser for this robot (the nulls scaled to its size)."""
+        span = self._scaled(self.height_span, HEIGHT_SPAN, spec)
+        return TorsoPose(
+            self.rotation,
+            span if self.torso_height == "reach" else 0.0,  # terrain: only the attitude
+            self.height_weight,
+            self.level_weight,
+            self.slack_scale,
+            self._scaled(self.slack_target, SLACK_TARGET, spec),
+        )
+
     # ---- the loop -------------------------------------------------------------------------
     def waypoints(self, plan: FootstepPlan, maps: TerrainMaps, robot) -> list[Waypoint]:
         """The torso waypoint of every step (and the final settle), before any IK.
@@ -272,6 +289,8 @@ class CrawlGait(Gait):
         shrink = self.support_margin if self.support_margin is not None else spec.support_margin
         apex = self.step_height if self.step_height is not None else float(spec.step_height)
         band = reach_band(robot)
+        pose = self._pose(spec)
+        clearance = self._scaled(self.body_clearance, BODY_CLEARANCE, spec)
         uprights = self._uprights(robot, np.asarray(robot.nominal_q(), dtype=np.float64))
         vrange = float(self.rotation.vertical_range or spec.vertical_range)
         tilt = self.rotation.max_tilt if self.rotation.mode == "optimise" else 0.0
@@ -289,7 +308,7 @@ class CrawlGait(Gait):
             """The terrain near each body point (the torso over ``xy`` at ``yaw``) + clearance."""
             c, sn = np.cos(yaw), np.sin(yaw)
             pts = xy + body[:, :2] @ np.array([[c, sn], [-sn, c]])
-            return self._ground_max(maps, pts, BODY_GROUND_RADIUS) + self.body_clearance
+            return self._ground_max(maps, pts, BODY_GROUND_RADIUS) + clearance
 
         def z_guess(xy: np.ndarray, feet: np.ndarray) -> float:
             if self.torso_height == "terrain":  # the report: terrain under the torso + nominal
@@ -299,7 +318,7 @@ class CrawlGait(Gait):
         feet = np.asarray(plan.initial, dtype=np.float64)
         xy, yaw = fit_torso_xy_yaw(feet[:, :2], base)
         limbs4 = np.arange(1, 5)
-        z, rpy, _ = self.pose.choose(
+        z, rpy, _ = pose.choose(
             xy,
             z_guess(xy, feet),
             yaw,
@@ -336,7 +355,7 @@ class CrawlGait(Gait):
             rots = rotations(serve, limbs, heading)
             rots[5] = rots[leg - 1]  # above the lift-off the foot is still turned as it was
             previous = np.concatenate([[z], rpy])
-            z, rpy, _ = self.pose.choose(
+            z, rpy, _ = pose.choose(
                 target.xy,
                 z_guess(target.xy, before),
                 heading,
@@ -355,7 +374,7 @@ class CrawlGait(Gait):
             xy, heading = fit_torso_xy_yaw(last[:, :2], base)
             heading = yaw + np.angle(np.exp(1j * (heading - yaw)))
             previous = np.concatenate([[z], rpy])
-            z, rpy, _ = self.pose.choose(
+            z, rpy, _ = pose.choose(
                 xy,
                 z_guess(xy, last),
                 heading,

@@ -30,7 +30,8 @@ from quadnav.errors import ConfigError
 MODES = ("optimise", "fixed")
 POSE_POINTS = 5  # TorsoPose: candidates per axis (z, roll, pitch, yaw) and level: 625 a pass
 POSE_LEVELS = 5  # ... refinements: the last spacing is the box / 4**5 (0.6 mm in 0.6 m)
-HARD_SLACK = 0.02  # metres of band slack every limb keeps: the band's sampling step is 2.5 cm
+HARD_SLACK = 0.03  # band slack every limb keeps, a fraction of its base-state hip-to-wrist
+# distance (robosimian 1.9 cm): about the band's sampling step
 HARD_WEIGHT = 10.0  # ... a shortfall from it costs this many times a shortfall from the target
 
 
@@ -97,9 +98,10 @@ class TorsoPose:
     direction): each foot the waypoint serves (and each torso point over the terrain) costs
     its slack's shortfall from ``slack_target``, softened by ``slack_scale``; then the
     departure from the guessed height, the tilt, and the change from the previous waypoint.
-    A slack below ``HARD_SLACK`` costs ``HARD_WEIGHT`` times more: no prior may push a limb
-    out of its band. A coarse-to-fine grid over the 4-D box, one array pass per level.
-    ``fixed`` rotation keeps roll = pitch = 0 and yaw = heading and chooses the height alone.
+    A slack below ``HARD_SLACK`` of the limb's length costs ``HARD_WEIGHT`` times more: no
+    prior may push a limb out of its band. A coarse-to-fine grid over the 4-D box, one array
+    pass per level. ``fixed`` rotation keeps roll = pitch = 0 and yaw = heading and chooses
+    the height alone.
     """
 
     def __init__(
@@ -180,6 +182,8 @@ class TorsoPose:
         x0 = np.clip([z_guess, prev[1], prev[2], heading], lo, hi)
         smooth = rot.smoothness if previous is not None else 0.0
 
+        hard = HARD_SLACK * float(np.max(band.nominal))
+
         def cost(x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
             s = self.slack(x, xy, feet, foot_rot, limbs, band)
             if body is not None:
@@ -192,7 +196,7 @@ class TorsoPose:
             # its shortfall, so the tightest limbs decide
             tau = self.slack_scale
             c = tau * np.sum(np.logaddexp(0.0, (self.slack_target - s) / tau), axis=-1)
-            c = c + HARD_WEIGHT * tau * np.sum(np.logaddexp(0.0, (HARD_SLACK - s) / tau), axis=-1)
+            c = c + HARD_WEIGHT * tau * np.sum(np.logaddexp(0.0, (hard - s) / tau), axis=-1)
             c = c + smooth * np.sum(d[..., 1:] ** 2, axis=-1)
             c = c + self.height_weight * (x[..., 0] - z_guess) ** 2
             c = c + self.level_weight * np.sum(x[..., 1:3] ** 2, axis=-1)
