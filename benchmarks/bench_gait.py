@@ -7,7 +7,9 @@
 towards the goal (on the obstacle world along y = 5.2, over the edge of the low platform and
 clear of the tall boxes); ``--plan planner`` uses the body and step planners of the default
 config. ``--variants`` also runs the fractal world with the rotation optimiser and the
-configuration-space planner each on and off. Prints one line per run and a Markdown table;
+configuration-space planner each on and off, and the report's torso height (terrain under
+the torso + nominal) against the height chosen from the feet. Prints one line per run and a
+Markdown table;
 ``rtf`` is motion seconds per wall second, ``rtf_cpu`` per second of this process's CPU time
 (the same on an idle machine, steadier on a shared one).
 """
@@ -33,6 +35,7 @@ from quadnav.gait.crawl import CrawlGait  # noqa: E402
 from quadnav.gait.hand_plan import straight_crawl  # noqa: E402
 from quadnav.pipeline import motion_metrics  # noqa: E402
 from quadnav.robot.model import RobotModel  # noqa: E402
+from quadnav.robot.reach_model import reach_band  # noqa: E402
 from tests.world.worlds_from_conf import GENTLE_FRACTAL  # noqa: E402
 
 HAND_LINE = {"flat": None, "obstacle": 5.2, "fractal": None}
@@ -63,6 +66,7 @@ def main() -> None:
     args = ap.parse_args()
     robot = RobotModel("robosimian")
     _ = robot.reach  # sampled (or read from the cache) before the clock starts
+    reach_band(robot)  # ... and the gait's hip-to-wrist bands
     rows = []
     for name in args.worlds:
         pin = GENTLE_FRACTAL if name == "fractal" else {}  # the gentle terrain, as first timed
@@ -76,16 +80,17 @@ def main() -> None:
                 (x0, HAND_LINE.get(name) or y0, yaw),
                 args.length,
             )
-        variants = [("optimise", "ompl")]
+        variants = [("optimise", "ompl", "reach")]
         if args.variants and name == "fractal":
             variants = [
-                ("fixed", "none"),
-                ("optimise", "none"),
-                ("fixed", "ompl"),
-                ("optimise", "ompl"),
+                ("fixed", "none", "reach"),
+                ("optimise", "none", "reach"),
+                ("fixed", "ompl", "reach"),
+                ("optimise", "ompl", "terrain"),
+                ("optimise", "ompl", "reach"),
             ]
-        for rotation, cspace in variants:
-            gait = CrawlGait(torso_rotation=rotation, cspace_planner=cspace)
+        for rotation, cspace, height in variants:
+            gait = CrawlGait(torso_rotation=rotation, cspace_planner=cspace, torso_height=height)
             coll = build(
                 option("collision", args.collision),
                 CollisionChecker,
@@ -103,6 +108,7 @@ def main() -> None:
                 "world": name,
                 "rotation": rotation,
                 "cspace": cspace,
+                "height": height,
                 "steps": plan.n_steps,
                 "ticks": motion.n_ticks,
                 "motion_s": round(motion.duration_s, 2),
