@@ -85,6 +85,7 @@ class Waypoint:
     centre: np.ndarray  # (3,) x, y, z
     rpy: np.ndarray  # (3,) roll, pitch, yaw
     target: TorsoTarget | None  # the support-region construction behind it
+    slack: float = float("nan")  # the reach model's least limb slack at this pose (m)
 
 
 @dataclass
@@ -318,7 +319,7 @@ class CrawlGait(Gait):
         feet = np.asarray(plan.initial, dtype=np.float64)
         xy, yaw = fit_torso_xy_yaw(feet[:, :2], base)
         limbs4 = np.arange(1, 5)
-        z, rpy, _ = pose.choose(
+        z, rpy, slack = pose.choose(
             xy,
             z_guess(xy, feet),
             yaw,
@@ -330,7 +331,7 @@ class CrawlGait(Gait):
             body,
             under(xy, yaw),
         )
-        out = [Waypoint(-1, 0, np.array([*xy, z]), rpy, None)]
+        out = [Waypoint(-1, 0, np.array([*xy, z]), rpy, None, slack)]
         for k in range(plan.n_steps):
             leg, before, after = int(plan.legs[k]), plan.before(k), plan.stances[k]
             _, heading = fit_torso_xy_yaw(after[:, :2], base)
@@ -355,7 +356,7 @@ class CrawlGait(Gait):
             rots = rotations(serve, limbs, heading)
             rots[5] = rots[leg - 1]  # above the lift-off the foot is still turned as it was
             previous = np.concatenate([[z], rpy])
-            z, rpy, _ = pose.choose(
+            z, rpy, slack = pose.choose(
                 target.xy,
                 z_guess(target.xy, before),
                 heading,
@@ -368,13 +369,13 @@ class CrawlGait(Gait):
                 under(target.xy, heading),
             )
             yaw = float(rpy[2])
-            out.append(Waypoint(k, leg, np.array([*target.xy, z]), rpy, target))
+            out.append(Waypoint(k, leg, np.array([*target.xy, z]), rpy, target, slack))
         if self.settle:
             last = plan.stances[-1] if plan.n_steps else feet
             xy, heading = fit_torso_xy_yaw(last[:, :2], base)
             heading = yaw + np.angle(np.exp(1j * (heading - yaw)))
             previous = np.concatenate([[z], rpy])
-            z, rpy, _ = pose.choose(
+            z, rpy, slack = pose.choose(
                 xy,
                 z_guess(xy, last),
                 heading,
@@ -386,7 +387,7 @@ class CrawlGait(Gait):
                 body,
                 under(xy, heading),
             )
-            out.append(Waypoint(max(plan.n_steps - 1, 0), 0, np.array([*xy, z]), rpy, None))
+            out.append(Waypoint(max(plan.n_steps - 1, 0), 0, np.array([*xy, z]), rpy, None, slack))
         return out
 
     def run(
@@ -440,7 +441,11 @@ class CrawlGait(Gait):
         if not track.torso:  # an empty plan without settle: one tick standing still
             hold = self._shift(torso, init.centre, init.rpy, feet, quats, 0, maps)
             self._execute(hold, robot, collision, spec, state, track, cspace_log)
-        return self._motion(track, robot, flags, cspace_log)
+        motion = self._motion(track, robot, flags, cspace_log)
+        # the reach model's least limb slack at each waypoint (start, steps, settle): where
+        # it is small, the IK had little room
+        motion.extras["waypoint_reach_slack_m"] = np.array([p.slack for p in points])
+        return motion
 
     def _uprights(self, robot, q_nominal: np.ndarray) -> np.ndarray:
         """Each foot's rotation relative to the torso on flat ground (the report's U, per robot)."""
@@ -764,6 +769,7 @@ class CrawlGait(Gait):
                 "cspace_paths": n_cspace,
                 "torso_rotation": self.rotation.mode,
                 "cspace_planner": self.cspace_planner,
+                "torso_height": self.torso_height,
             },
         )
 
