@@ -16,5 +16,6 @@ slope_difference_weight: 1.0   # weight of the cumulative slope-difference heuri
 step_weight: 0.0         # weight of the step-height heuristic (per metre above critical_step); 0 = off
 box_size: 0.2            # side of the final box average (metres)
 edge_step_m: 0.05        # a block face: two neighbouring cells whose heights differ by more than this (metres, > 0)
-edge_clearance_m: 0.08   # cells closer than this to a block face cost 1 (metres): the foot's radius plus a margin
-                         # (robosimian 0.05 + 0.03), so no foothold lets the foot's sphere clip the face; 0 = off
+edge_clearance_m: 0.06   # cells closer than this to a block face cost 1 (metres): the foot's radius plus a margin
+                         # (robosimian 0.05 + 0.01), so no foothold lets the foot's sphere clip the face; 0 = off.
+                         # 0.08 (a 3 cm margin) thins the footholds on world=blocks enough to triple the step search

@@ -25,7 +25,7 @@ sphere cut into the face at lift-off or touch-down (the report's cost accepted f
 1-5 cm from a face: the box average dilutes the edge's cost). Cells within
 ``edge_clearance_m`` of a face (two neighbouring cells whose heights differ by more than
 ``edge_step_m``) cost 1, so the scatter list and the body planner keep the foot's centre at
-least a foot radius plus a margin away (robosimian: 0.05 + 0.03 m). 0 turns it off.
+least a foot radius plus a margin away (robosimian: 0.05 + 0.01 m). 0 turns it off.
 """
 
 from __future__ import annotations
@@ -134,7 +134,7 @@ class ReportCostModel(CostModel):
         step_weight: float = 0.0,
         box_size: float = 0.2,
         edge_step_m: float = 0.05,
-        edge_clearance_m: float = 0.08,
+        edge_clearance_m: float = 0.06,
     ) -> None:
         values = dict(
             a=a,

@@ -152,7 +152,7 @@ def test_bad_cost_parameters_name_the_key(kwargs, key):
 
 def test_cells_near_a_block_face_cost_1_and_the_rest_is_the_reports():
     """A 0.1 m step at x = 2.01 m (between the cells at 2.00 and 2.02): every cell whose
-    centre is closer than edge_clearance_m = 0.08 m to the face costs 1 (x 1.94 .. 2.08),
+    centre is closer than edge_clearance_m = 0.06 m to the face costs 1 (x 1.96 .. 2.06),
     the cells further out keep the report's cost, and the scatter list has no foothold
     there; edge_clearance_m=0 is the report's cost map exactly."""
     from quadnav.maps.scatter import build_scatter
@@ -164,8 +164,8 @@ def test_cells_near_a_block_face_cost_1_and_the_rest_is_the_reports():
     cost = ReportCostModel().build(height, grad).data
     report = ReportCostModel(edge_clearance_m=0.0).build(height, grad).data
     face = np.abs(gx - 2.01)
-    assert np.all(cost[face < 0.08 - 1e-9] == 1.0)
-    assert np.array_equal(cost[face > 0.08 + 1e-9], report[face > 0.08 + 1e-9])
+    assert np.all(cost[face < 0.06 - 1e-9] == 1.0)
+    assert np.array_equal(cost[face > 0.06 + 1e-9], report[face > 0.06 + 1e-9])
     assert report[face < 0.02].max() < 0.9  # the report's cost let a foot stand 1 cm from it
     scatter = build_scatter(height, height.with_data(cost, name="cost"), 0.1, 0.9)
-    assert np.abs(scatter.xy[:, 0] - 2.01).min() >= 0.08
+    assert np.abs(scatter.xy[:, 0] - 2.01).min() >= 0.06

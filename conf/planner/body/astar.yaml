@@ -18,7 +18,7 @@ heuristic: auto          # report = Algorithm 3 only; terrain = max(Algorithm 3,
 auto_expansions: 250     # heuristic=auto: expansions with the terrain bound before switching to lattice
 cost_threshold: 0.9      # a foot over a cost above this (normalised, 0..1) is untraversable
 foot_slack_m: 0.1        # a foot's cost is the cheapest cost map cell within this (metres; a square): the step planner
-                         # moves feet to cheap footholds nearby, and a 0.16 m keep-out band along a block face must
+                         # moves feet to cheap footholds nearby, and a 0.12 m keep-out band along a block face must
                          # not block every lattice row of states crossing it; 0 = the cost at the foot (the report)
 max_height_spread_m: null # the four feet's heights may differ by at most this (metres; null = off: an absolute
                          # spread refuses a 15 deg ramp, 0.36-0.48 m; the relief rules below are relative)

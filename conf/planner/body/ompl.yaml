@@ -17,7 +17,7 @@ w_y: 1.0                 # metric weight of y differences (per m^2)
 w_yaw: 1.0               # metric weight of yaw differences (per rad^2)
 cost_threshold: 0.9      # a foot over a cost above this (normalised, 0..1) is untraversable
 foot_slack_m: 0.1        # a foot's cost is the cheapest cost map cell within this (metres; a square): the step planner
-                         # moves feet to cheap footholds nearby, and a 0.16 m keep-out band along a block face must
+                         # moves feet to cheap footholds nearby, and a 0.12 m keep-out band along a block face must
                          # not block every lattice row of states crossing it; 0 = the cost at the foot (the report)
 max_height_spread_m: null # the four feet's heights may differ by at most this (metres; null = off: an absolute
                          # spread refuses a 15 deg ramp, 0.36-0.48 m; the relief rules below are relative)

@@ -152,7 +152,7 @@ def slack_cost(cost: GridMap, slack_m: float) -> GridMap:
     that half-width; NaN where the whole square is unknown); the map itself for 0.
 
     The step planner puts each foot on the cheapest foothold near its base-state place
-    (its successor radius is ~0.3 m), so a torso state whose foot falls in the 0.16 m
+    (its successor radius is ~0.3 m), so a torso state whose foot falls in the 0.12 m
     keep-out band along a block face (the cost model's ``edge_clearance_m``) is not
     blocked: without the slack, every lattice row of torso states crossing a step puts a
     foot in the band, and the route turns 22.5 degrees to straddle it."""

@@ -50,10 +50,12 @@ What the search does, and where it departs from the report (each departure has a
   ``w_h' = w_h + typical step cost per metre`` with ``h_step_cost`` (default), so that on
   costly terrain f does not grow along every branch. With ``h_cost_to_go`` (default) that
   rate is local: the mean, over the body path still ahead of the torso's closest point, of
-  the step cost per metre near each path point (each base-state foot's median foothold
-  cost within its successor radius, over dL, plus the parabola's grid rounding), so a path
-  whose last metres are costly (a cinder-block course: 0.31 against a whole-path median of
-  0.08) informs the search there instead of letting it spread wide.
+  the step cost per metre at each path point (for each base-state foot there, the cheapest
+  successor cost, parabola plus foothold cost, or the median foothold cost if more, over
+  dL), so a path whose last metres are
+  costly (a cinder-block course: 0.31 against a whole-path median of 0.08), or whose
+  footholds sit away from where the feet should go (block faces' keep-out bands), informs
+  the search there instead of letting it spread wide.
 - **Goal** (Algorithms 4, 8): the weighted error to the goal pose below
   ``goal_threshold``; with ``full_cycle_goal`` (default) only after whole cycles (the next
   limb is the first of the step order), so the robot ends standing square on its footholds.
@@ -489,20 +491,41 @@ class AStarStepPlanner(StepPlanner):
         self, scatter, track: PathTrack, base: np.ndarray, radius: list[float], dl: float
     ) -> np.ndarray:
         """The typical step cost per metre of travel at each body-path vertex: a cycle of
-        four steps advances dL, and limb i's step there pays about w_c times the median cost
-        of the footholds within its successor radius of its base-state foot (the desired
-        foothold), plus the parabola's mean over the foothold grid's rounding. A foot with
-        no foothold in reach counts the scatter list's largest cost."""
-        feet = base_state_feet(base, np.column_stack([track.xy, track.yaw]))  # (n, 4, 2)
-        cost = scatter.cost
-        worst = float(cost.max())
-        per_foot = np.empty(feet.shape[:2])
+        four steps advances dL, and limb i's step there pays about the larger of (a) the
+        cheapest successor cost of a step whose desired foothold is its base-state foot at
+        that pose: the parabola ``w_x ex^2 + w_y ey^2`` (along and across the heading) plus
+        ``w_c`` times the foothold's cost, over the footholds within its successor radius
+        (where faces, keep-out bands or blocked ground push the footholds away from where
+        the feet should go, what the search pays there), and (b) ``w_c`` times the median
+        cost of those footholds plus the parabola's mean over the grid's rounding (costly
+        ground all round). A foot with no foothold in reach counts the dearest of the
+        others."""
+        c = self.cfg
+        poses = np.column_stack([track.xy, track.yaw])
+        feet = base_state_feet(base, poses)  # (n, 4, 2)
+        cs, sn = np.cos(track.yaw), np.sin(track.yaw)
+        xy, cost = scatter.xy, scatter.cost
+        rounding = (c.w_x + c.w_y) * scatter.granularity**2 / 12.0  # parabola's grid mean
+        best = np.full(feet.shape[:2], np.nan)
         for li in range(4):
             near = scatter.tree.query_ball_point(feet[:, li], radius[li])
-            per_foot[:, li] = [float(np.median(cost[n])) if n else worst for n in near]
-        g2 = scatter.granularity**2 / 12.0
-        step = self.cfg.w_c * per_foot.sum(axis=1) + 4.0 * (self.cfg.w_x + self.cfg.w_y) * g2
-        return step / dl
+            counts = np.fromiter((len(n) for n in near), dtype=np.int64, count=len(near))
+            if counts.sum() == 0:
+                continue
+            idx = np.fromiter((j for n in near for j in n), dtype=np.int64, count=counts.sum())
+            row = np.repeat(np.arange(len(near)), counts)
+            wx, wy = xy[idx, 0] - feet[row, li, 0], xy[idx, 1] - feet[row, li, 1]
+            ex, ey = cs[row] * wx + sn[row] * wy, cs[row] * wy - sn[row] * wx
+            step = c.w_x * ex * ex + c.w_y * ey * ey + c.w_c * cost[idx]
+            has = counts > 0
+            starts = np.concatenate([[0], np.cumsum(counts)[:-1]])[has]
+            cheapest = np.minimum.reduceat(step, starts)
+            # ... or the median foothold cost plus the grid's mean rounding, if more: the
+            # cheapest step undersells ground where most footholds in reach are costly
+            median = np.array([np.median(cost[n]) for n in near if n])
+            best[has, li] = np.maximum(cheapest, c.w_c * median + rounding)
+        worst = np.nanmax(best) if np.isfinite(best).any() else 0.0
+        return np.where(np.isnan(best), worst, best).sum(axis=1) / dl
 
     def _expected_step_cost(self, scatter, track: PathTrack) -> float:
         """What a step typically pays: w_c times the median foothold cost within 1 m of the

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from step_fixtures import BASE, flat_maps, straight_path
+from step_fixtures import BASE, flat_maps, make_reach, make_robot, straight_path
 
 from quadnav.errors import ConfigError, StageFailure
 from quadnav.maps.scatter import build_scatter
@@ -222,8 +222,11 @@ def costly_end_maps(cost_from_x: float = 3.0, cost: float = 0.6) -> TerrainMaps:
 
 
 def test_the_local_cost_to_go_knows_the_costly_end(robot, reach):
-    """The step-cost rate per metre at a path vertex is w_c * the four desired footholds'
-    median costs / dL plus the parabola's grid rounding 4 (w_x + w_y) g^2 / 12 / dL; with
+    """The step-cost rate per metre at a path vertex is the four feet's typical step costs
+    / dL: on free ground the parabola's mean over the 0.1 m grid's rounding
+    (w_x + w_y) g^2 / 12 (more than the cheapest successor there: the base-state feet sit
+    0.03 m along and 0.01 m across from footholds), plus w_c * the foothold cost where
+    every foothold in reach is costly; with
     footholds costing 0.6 over the last metre of a 4 m path, the start's mean rate ahead is
     a quarter of the costly rate more than the free one (to the half-metre ramp where the
     feet straddle x = 3), and the search that knows it goes straight, where the one using
@@ -247,3 +250,34 @@ def test_the_local_cost_to_go_knows_the_costly_end(robot, reach):
     median = AStarStepPlanner(h_cost_to_go=False, max_expansions=1000)
     with pytest.raises(StageFailure):  # (> 4000 expansions: it spreads wide before x = 3)
         median.plan(maps, path, robot, reach, (0.0, 0.0, 0.0), goal)
+
+
+def test_a_foothold_straddling_a_block_edge_is_never_chosen():
+    """A 0.15 m block under the left feet's line, its faces 1.5 cm past the foothold grid's
+    x = 1.5 and 2.5 (a foot's sphere on those footholds would cut into the face): with the
+    cost model's keep-out no chosen foothold lies closer than edge_clearance_m = 0.06 m to a
+    face, while flat footholds 0.1 m away are in reach; without it (the report's cost map)
+    the plan stands on one of them."""
+    from quadnav.maps.grid_map import GridMap
+    from quadnav.maps.report_cost import ReportCostModel
+    from quadnav.maps.terrain import terrain_maps
+
+    height = GridMap.from_region((-1.5, -1.5, 5.5, 1.5), 0.02, name="height")
+    gx, gy = height.mesh_xy()
+    block = (gx > 1.515) & (gx < 2.515) & (gy > 0.3) & (gy < 0.9)
+    height = height.with_data(np.where(block, 0.15, 0.0))
+
+    def face_distance(plan) -> np.ndarray:
+        xy = all_stances(plan)[..., :2].reshape(-1, 2)
+        near_line = np.abs(xy[:, 1] - 0.6) < 0.35
+        return np.minimum(np.abs(xy[near_line, 0] - 1.515), np.abs(xy[near_line, 0] - 2.515))
+
+    def plan_on(cost_model):
+        maps = terrain_maps(height, cost_model)
+        robot, reach = make_robot(), make_reach()
+        return AStarStepPlanner().plan(maps, straight_path(), robot, reach, (0, 0, 0), (4, 0, 0))
+
+    kept = plan_on(ReportCostModel())
+    assert face_distance(kept).min() >= 0.06
+    report = plan_on(ReportCostModel(edge_clearance_m=0.0))
+    assert face_distance(report).min() < 0.05
