@@ -49,13 +49,26 @@ def positive(value: Any, key: str, unit: str = "") -> float:
     return number(value, key, gt=0.0, unit=unit)
 
 
+def integer(value: Any, key: str, *, ge: int | None = None, le: int | None = None) -> int:
+    """``value`` as an int (not a bool, not a float) within the given bounds."""
+    bounds = [f"{op} {b}" for op, b in ((">=", ge), ("<=", le)) if b is not None]
+    want = "an integer" + (" " + " and ".join(bounds) if bounds else "")
+    ok = isinstance(value, int) and not isinstance(value, bool)
+    ok = ok and (ge is None or value >= ge) and (le is None or value <= le)
+    if not ok:
+        raise ConfigError(f"{key}={value!r}: must be {want}")
+    return int(value)
+
+
 def one_of(value: Any, key: str, choices: Sequence[str]) -> str:
     if value not in choices:
         raise ConfigError(f"{key}={value!r}: must be one of {', '.join(map(str, choices))}")
     return str(value)
 
 
-def grid_cells(extent: Sequence[float], step: float, key: str, limit: int) -> int:
+def grid_cells(
+    extent: Sequence[float], step: float, key: str, limit: int, what: str = "the maps"
+) -> int:
     """The number of cells of a grid of ``step`` over ``extent`` (x, y sizes), refused above
     ``limit`` with the count and the memory it would take, before anything is allocated."""
     cells = 1
@@ -63,10 +76,10 @@ def grid_cells(extent: Sequence[float], step: float, key: str, limit: int) -> in
         cells *= int(math.floor(size / step + 1e-9)) + 1
     if cells > limit:
         sizes = " x ".join(f"{s:g}" for s in extent)
-        gib = cells * 100 / 2**30  # ~100 bytes per cell over the maps that follow
+        gib = cells * 100 / 2**30  # ~100 bytes per cell (maps: the chain that follows; a mesh)
         finest = math.sqrt(math.prod(extent) / limit)
         raise ConfigError(
             f"{key}={step:g}: a grid of {cells:.3g} cells over {sizes} m, about {gib:.1f} GiB "
-            f"for the maps; at most {limit:.3g} cells (a {finest:.2g} m resolution or coarser)"
+            f"for {what}; at most {limit:.3g} cells (a {finest:.2g} m resolution or coarser)"
         )
     return cells

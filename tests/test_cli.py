@@ -23,6 +23,11 @@ BAD_INPUT = {
         "world.start=[4.0, 2.6, 0.0] lies inside the obstacle box_a",
     ),
     "resolution a word": (["heightmap.resolution=fine"], "heightmap.resolution='fine': must be"),
+    "mesh spacing too fine": (
+        ["world=fractal", "world.spacing=0.0001"],
+        "world.spacing=0.0001: a grid of",
+    ),
+    "octaves not an integer": (["world=fractal", "world.octaves=2.5"], "world.octaves=2.5"),
     "resolution too fine": (
         ["heightmap.resolution=0.0001"],
         "heightmap.resolution=0.0001: a grid of 6e+09 cells over 10 x 6 m",

@@ -59,3 +59,38 @@ def test_yaml_values_are_the_code_defaults(path):
     cls = get_class(target)
     group = str(path.relative_to(CONF_DIR).parent).replace("/", ".")
     assert _drift(cls, values, group) == []
+
+
+def test_validators_word_every_key_alike():
+    from quadnav.errors import ConfigError
+    from quadnav.validate import grid_cells, integer, number, one_of, positive
+
+    cases = [
+        (
+            lambda: positive("fine", "heightmap.resolution", "metres per cell"),
+            "heightmap.resolution='fine': must be a number > 0 (metres per cell)",
+        ),
+        (
+            lambda: number(1.5, "world.roughness", gt=0, le=1),
+            "world.roughness=1.5: must be a number > 0 and <= 1",
+        ),
+        (lambda: number(float("nan"), "k"), "k=nan: must be a number"),
+        (
+            lambda: integer(True, "world.octaves", ge=1),
+            "world.octaves=True: must be an integer >= 1",
+        ),
+        (
+            lambda: one_of("x", "gait.com", ("torso", "links")),
+            "gait.com='x': must be one of torso, links",
+        ),
+        (
+            lambda: grid_cells((10, 6), 1e-4, "heightmap.resolution", 20_000_000),
+            "heightmap.resolution=0.0001: a grid of 6e+09 cells over 10 x 6 m",
+        ),
+    ]
+    for call, message in cases:
+        with pytest.raises(ConfigError) as info:
+            call()
+        assert str(info.value).startswith(message), str(info.value)
+    assert positive(0.5, "k") == 0.5 and integer(3, "k", ge=1, le=12) == 3
+    assert grid_cells((10, 6), 0.02, "k", 20_000_000) == 501 * 301

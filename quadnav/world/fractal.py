@@ -31,9 +31,13 @@ import trimesh
 from scipy.ndimage import map_coordinates
 
 from quadnav.errors import ConfigError
-from quadnav.world.generator import TERRAIN_MARGIN, RegionWorldGenerator, finite_number
+from quadnav.validate import grid_cells, integer, number, positive
+from quadnav.world.generator import TERRAIN_MARGIN, RegionWorldGenerator
 from quadnav.world.primitives import height_field
 from quadnav.world.world import Pose2, Region
+
+# the largest height-field mesh a config may ask for (10 x 6 m at the default 0.05 m: 29k)
+MAX_VERTICES = 5_000_000
 
 
 class FractalWorld(RegionWorldGenerator):
@@ -61,45 +65,28 @@ class FractalWorld(RegionWorldGenerator):
                 f"world.median_slope_deg={median_slope_deg}, world.amplitude={amplitude}: "
                 "give exactly one of them (the terrain's scale), the other null"
             )
+        w = "world."
         self.median_slope_deg = (
             None
             if median_slope_deg is None
-            else finite_number(median_slope_deg, "world.median_slope_deg")
+            else number(median_slope_deg, w + "median_slope_deg", ge=0, lt=90, unit="degrees")
         )
-        self.amplitude = None if amplitude is None else finite_number(amplitude, "world.amplitude")
-        self.roughness = finite_number(roughness, "world.roughness")
-        self.wavelength = finite_number(wavelength, "world.wavelength")
-        self.spacing = finite_number(spacing, "world.spacing")
-        self.flatten_radius = finite_number(flatten_radius, "world.flatten_radius")
-        self.flatten_blend = finite_number(flatten_blend, "world.flatten_blend")
-        self.pad_height = (
-            None if pad_height is None else finite_number(pad_height, "world.pad_height")
+        self.amplitude = (
+            None if amplitude is None else number(amplitude, w + "amplitude", ge=0, unit="metres")
         )
-        if self.median_slope_deg is not None and not 0 <= self.median_slope_deg < 90:
-            raise ConfigError(
-                f"world.median_slope_deg={median_slope_deg}: must be in [0, 90) degrees"
-            )
-        if self.amplitude is not None and self.amplitude < 0:
-            raise ConfigError(f"world.amplitude={amplitude}: must be >= 0 (metres)")
-        if not 0 < self.roughness <= 1:
-            raise ConfigError(
-                f"world.roughness={roughness}: must be in (0, 1] "
-                "(the weight ratio of successive octaves)"
-            )
-        if self.wavelength <= 0:
-            raise ConfigError(f"world.wavelength={wavelength}: must be > 0 (metres)")
-        if self.spacing <= 0:
-            raise ConfigError(
-                f"world.spacing={spacing}: must be > 0 (metres between mesh vertices)"
-            )
-        if self.flatten_radius < 0 or self.flatten_blend < 0:
-            raise ConfigError(
-                f"world.flatten_radius={flatten_radius}, world.flatten_blend={flatten_blend}: "
-                "must be >= 0 (metres)"
-            )
-        if isinstance(octaves, bool) or not isinstance(octaves, int) or not 1 <= octaves <= 12:
-            raise ConfigError(f"world.octaves={octaves!r}: must be an integer in [1, 12]")
-        self.octaves = octaves
+        self.roughness = number(
+            roughness, w + "roughness", gt=0, le=1, unit="the weight ratio of successive octaves"
+        )
+        self.wavelength = positive(wavelength, w + "wavelength", "metres")
+        self.spacing = positive(spacing, w + "spacing", "metres between mesh vertices")
+        self.flatten_radius = number(flatten_radius, w + "flatten_radius", ge=0, unit="metres")
+        self.flatten_blend = number(flatten_blend, w + "flatten_blend", ge=0, unit="metres")
+        self.pad_height = None if pad_height is None else number(pad_height, w + "pad_height")
+        self.octaves = integer(octaves, w + "octaves", ge=1, le=12)
+        if self.region is not None:  # the mesh's vertex grid, refused before it is allocated
+            xmin, ymin, xmax, ymax = self.region
+            extent = (xmax - xmin + 2 * TERRAIN_MARGIN, ymax - ymin + 2 * TERRAIN_MARGIN)
+            grid_cells(extent, self.spacing, w + "spacing", MAX_VERTICES, "the terrain mesh")
 
     @property
     def pad_radius(self) -> float:

@@ -12,10 +12,10 @@ from __future__ import annotations
 from collections.abc import Mapping, Sequence
 from typing import Any
 
-import numpy as np
 import trimesh
 
 from quadnav.errors import ConfigError
+from quadnav.validate import number
 from quadnav.world.poses import RandomPoses
 from quadnav.world.world import Pose2, Region, World, WorldGenerator
 
@@ -25,14 +25,8 @@ TERRAIN_MARGIN = 0.5
 
 
 def finite_number(value, key: str) -> float:
-    """``value`` as a float, or ConfigError naming ``key``."""
-    try:
-        number = float(value)
-    except (TypeError, ValueError):
-        raise ConfigError(f"{key}={value!r}: must be a number") from None
-    if not np.isfinite(number):
-        raise ConfigError(f"{key}={value!r}: must be finite")
-    return number
+    """``value`` as a finite float, or ConfigError naming ``key`` (quadnav.validate's wording)."""
+    return number(value, key)
 
 
 def number_list(value, n: int, key: str, what: str) -> tuple[float, ...]:
