@@ -72,8 +72,8 @@ MADE_TO_FAIL = {
     "ik_failure": ["robot.ik_max_iterations=1"],
     # every link within 0.2 m of the ground touches it
     "env_collision": ["collision.contact_margin=0.2"],
-    # a torso that tilts by 0.2 degrees has fallen
-    "sim_fell": ["sim=pybullet", "sim.fall_tilt_deg=0.2"],
+    # a torso that tilts by a thousandth of a degree has fallen (the replay tilts ~0.07 deg)
+    "sim_fell": ["sim=pybullet", "sim.fall_tilt_deg=0.001"],
 }
 
 
