@@ -28,6 +28,10 @@ goal_tolerance_m: 0.2
 # stop the pipeline after a stage: world, robot, maps, body, steps, motion, sim (null = all)
 stop_after: null
 
+# maps and body paths reused across runs and sweeps, stored by a hash of what made them
+# (their configs, the seed, quadnav's source): a folder, or off
+cache: ~/.cache/quadnav/stages
+
 # plan.pkl holds the body path and the footsteps; true adds the whole motion (every tick:
 # ~13 MB per 5 minutes of walking; the trace has it at trace.rate_hz either way)
 save_motion: false

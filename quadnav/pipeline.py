@@ -17,7 +17,7 @@ from __future__ import annotations
 import logging
 import time
 import traceback
-from collections.abc import Callable
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -29,6 +29,7 @@ from quadnav.errors import QuadnavError, StageFailure, missing_dependency
 from quadnav.gait.base import Gait, Motion
 from quadnav.io import pickles
 from quadnav.io.results import empty_row, write_result
+from quadnav.io.stage_cache import StageCache, content_key
 from quadnav.io.trace_options import TraceOptions
 from quadnav.maps.cost import CostModel
 from quadnav.maps.height import HeightMapper
@@ -77,6 +78,10 @@ class RunSettings:
     trace: TraceOptions = field(default_factory=TraceOptions)
     save_motion: bool = False  # plan.pkl also holds the whole motion
     config_text: str | None = None  # the composed config (YAML), attached to the trace
+    # stage outputs reused across runs: the cache, and each cached stage's content key
+    # (quadnav.io.stage_cache; "maps" and "body", the body's completed with the robot's digest)
+    cache: StageCache | None = None
+    cache_keys: Mapping[str, str] = field(default_factory=dict)
 
     def __post_init__(self) -> None:
         positive(self.goal_tolerance_m, "goal_tolerance_m", "metres")
@@ -112,7 +117,7 @@ def run(
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
     row = {**empty_row(), "seed": settings.seed, **(row or {})}
-    row.update(status="running", success=False, failure_reasons=[])  # until judged
+    row.update(status="running", success=False, failure_reasons=[], cache_hits=[])  # until judged
     state = RunState()
     stage = "world"
     complete = True
@@ -167,19 +172,38 @@ def _run_stage(
         state.robot = parts.robot()
     elif stage == "maps":
         t0 = time.perf_counter()
-        height = parts.heightmap.build(state.world, rng)
-        state.maps = terrain_maps(
-            height, parts.costmap, settings.scatter_granularity, settings.scatter_max_cost
-        )
-        row["map_build_s"] = time.perf_counter() - t0
-        row.update(parts.heightmap.metrics())
+        cached = _cached(settings, "maps", settings.cache_keys.get("maps"))
+        if cached is not None:  # {"maps": TerrainMaps, "metrics": the mapper's columns}
+            state.maps, metrics = cached["maps"], cached["metrics"]
+            row["cache_hits"].append("maps")
+        else:
+            height = parts.heightmap.build(state.world, rng)
+            state.maps = terrain_maps(
+                height, parts.costmap, settings.scatter_granularity, settings.scatter_max_cost
+            )
+            metrics = parts.heightmap.metrics()
+            _store(
+                settings,
+                "maps",
+                settings.cache_keys.get("maps"),
+                {"maps": state.maps, "metrics": metrics},
+            )
+        row["map_build_s"] = time.perf_counter() - t0  # (the load time, on a cache hit)
+        row.update(metrics)
         for name in ("height", "gradient", "cost", "scatter"):
             pickles.dump(getattr(state.maps, name), out_dir / "maps" / f"{name}.pkl", kind=name)
     elif stage == "body":
         world, robot = state.world, state.robot
-        path = parts.body.plan(
-            state.maps, world.region, robot.spec.base_state, world.start, world.goal
-        )
+        body_key = settings.cache_keys.get("body")
+        key = None if body_key is None else content_key("body", [body_key, robot.file.digest])
+        path = _cached(settings, "body", key)
+        if path is not None:  # its search_s and expansions are those of the search that made it
+            row["cache_hits"].append("body")
+        else:
+            path = parts.body.plan(
+                state.maps, world.region, robot.spec.base_state, world.start, world.goal
+            )
+            _store(settings, "body", key, path)
         state.body_path = path
         row.update(
             hl_search_s=path.search_s, hl_expansions=path.expansions, path_length_m=path.length_m
@@ -210,6 +234,17 @@ def _run_stage(
         result = parts.sim.replay(state.motion, state.world, state.robot)
         state.sim = result
         row.update({k: v for k, v in result.items() if k != "trace"})
+
+
+def _cached(settings: RunSettings, stage: str, key: str | None) -> Any | None:
+    if settings.cache is None or key is None:
+        return None
+    return settings.cache.get(stage, key)
+
+
+def _store(settings: RunSettings, stage: str, key: str | None, value: Any) -> None:
+    if settings.cache is not None and key is not None:
+        settings.cache.put(stage, key, value)
 
 
 def judge(row: dict[str, Any], state: RunState, tolerance: float) -> None:

@@ -14,7 +14,9 @@ def cfg_factory(tmp_path):
     """``cfg_factory(*overrides)`` composes the config (Hydra state cleared after the test)."""
 
     def make(*overrides: str):
-        return compose([*overrides, f"hydra.run.dir={tmp_path / 'run'}"])
+        # a stage cache of the test's own, so no test reuses another's (or the user's) maps
+        isolated = [f"hydra.run.dir={tmp_path / 'run'}", f"cache={tmp_path / 'stage_cache'}"]
+        return compose([*isolated, *overrides])
 
     yield make
     GlobalHydra.instance().clear()

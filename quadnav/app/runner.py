@@ -21,6 +21,7 @@ from quadnav.collision.base import CollisionChecker
 from quadnav.errors import ConfigError, QuadnavError
 from quadnav.gait.base import Gait
 from quadnav.io.results import empty_row, is_complete, read_result, write_result
+from quadnav.io.stage_cache import StageCache, content_key
 from quadnav.io.trace_options import TraceOptions
 from quadnav.maps.cost import CostModel
 from quadnav.maps.height import HeightMapper
@@ -67,7 +68,35 @@ def settings_of(cfg: DictConfig) -> pipeline.RunSettings:
         trace=TraceOptions.from_mapping(None if trace is None else dict(trace)),
         save_motion=bool(cfg.get("save_motion", False)),
         config_text=config_yaml(cfg),
+        cache=stage_cache(cfg.get("cache")),
+        cache_keys=cache_keys(cfg),
     )
+
+
+def stage_cache(value: Any) -> StageCache | None:
+    """The top-level ``cache`` key: a folder, or ``off`` (also false or null)."""
+    if value in (None, False, "off", "none", "null"):
+        return None
+    if not isinstance(value, str) or not value.strip():
+        raise ConfigError(f"cache={value!r}: must be a folder or off")
+    return StageCache(value)
+
+
+def cache_keys(cfg: DictConfig) -> dict[str, str]:
+    """The content keys of the cached stages: what made the maps, and the body path."""
+
+    def plain(key: str) -> Any:
+        node = OmegaConf.select(cfg, key)
+        return OmegaConf.to_container(node, resolve=True) if node is not None else None
+
+    maps = content_key(
+        "maps",
+        {k: plain(k) for k in ("world", "heightmap", "costmap", "scatter")} | {"seed": cfg.seed},
+    )
+    body = content_key(
+        "body", {"maps": maps, "planner": plain("planner.body"), "robot": plain("robot")}
+    )
+    return {"maps": maps, "body": body}
 
 
 def config_yaml(cfg: DictConfig) -> str:

@@ -50,6 +50,7 @@ RESULT_COLUMNS: tuple[str, ...] = (
     "env_collision_s",
     "min_stability_margin_m",
     "motion_duration_s",
+    "cache_hits",
 )
 
 # ok: a clean walk to the goal (success); stopped: stop_after ended the run before the walk
