@@ -26,6 +26,7 @@ a swing, the torso pose for a shift). A final shift settles the torso over the l
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass, field
 
@@ -239,6 +240,32 @@ class CrawlGait(Gait):
         h = np.where(np.isfinite(h), h, -np.inf)
         return h.max(axis=1)
 
+    def rested(self, plan: FootstepPlan, maps: TerrainMaps, radius: float) -> FootstepPlan:
+        """``plan`` with every foothold's height where the foot sphere rests on the terrain.
+
+        A plan's foothold height is the map's under the foot's centre; beside or across an
+        edge the sphere then sits in the terrain (the stance rule allows 2 cm). Resting on
+        it, the sole is at max over the terrain within the radius of h - (r - sqrt(r^2 - d^2)),
+        d the point's distance from the centre: never below the plan's, the same on a plane.
+        """
+        angles = np.linspace(0.0, 2 * np.pi, GROUND_RING, endpoint=False)
+        ring = np.column_stack([np.cos(angles), np.sin(angles)])
+        fractions = np.array([0.5, 0.75, 1.0])
+        offsets = np.vstack([[0.0, 0.0], *(f * radius * ring for f in fractions)])
+        drop = radius - np.sqrt(np.maximum(radius**2 - np.sum(offsets**2, axis=1), 0.0))
+
+        def rest(feet: np.ndarray) -> np.ndarray:
+            pts = feet[..., None, :2] + offsets
+            h = maps.height.value_at(pts[..., 0], pts[..., 1], outside=np.nan)
+            top = np.max(np.where(np.isfinite(h), h - drop, -np.inf), axis=-1)
+            out = feet.copy()
+            out[..., 2] = np.maximum(feet[..., 2], top)
+            return out
+
+        return dataclasses.replace(
+            plan, initial=rest(np.asarray(plan.initial)), stances=rest(np.asarray(plan.stances))
+        )
+
     def _foot_quat(
         self, maps: TerrainMaps, p: np.ndarray, yaw: float, upright: np.ndarray
     ) -> np.ndarray:
@@ -284,6 +311,7 @@ class CrawlGait(Gait):
         entry is the starting pose.
         """
         spec = robot.spec
+        plan = self.rested(plan, maps, float(spec.foot_radius))
         base = spec.base_state
         nominal_h = float(spec.nominal_height)
         radii = np.asarray(robot.reach.range_radius, dtype=np.float64)
@@ -405,6 +433,7 @@ class CrawlGait(Gait):
         flags: list[str] = []
         track = Track()
         cspace_log: list[str] = []
+        plan = self.rested(plan, maps, float(spec.foot_radius))
         points = self.waypoints(plan, maps, robot)
 
         feet = np.asarray(plan.initial, dtype=np.float64)
