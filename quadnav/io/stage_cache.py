@@ -8,7 +8,8 @@ bytes), so an edited planner never serves a stale path. Entries are quadnav pick
 through the safe unpickler; one that cannot be read is deleted and rebuilt, never trusted.
 
 ``root`` is a folder (default ``~/.cache/quadnav/stages``, the top-level ``cache`` key;
-``cache=off`` disables it).
+``cache=off`` disables it). It is kept under ``max_bytes`` (2 GiB): after each store the
+least recently used entries go first (a hit refreshes an entry's time).
 """
 
 from __future__ import annotations
@@ -53,8 +54,9 @@ def content_key(stage: str, inputs: Any) -> str:
 class StageCache:
     """Stage outputs on disk under ``root/<stage>/<key>.pkl``."""
 
-    def __init__(self, root: str | Path) -> None:
+    def __init__(self, root: str | Path, max_bytes: int = 2 * 2**30) -> None:
         self.root = Path(root).expanduser()
+        self.max_bytes = int(max_bytes)
 
     def _path(self, stage: str, key: str) -> Path:
         return self.root / stage / f"{key}.pkl"
@@ -65,7 +67,9 @@ class StageCache:
         if not path.is_file():
             return None
         try:
-            return pickles.load(path, kind=f"cache:{stage}")
+            value = pickles.load(path, kind=f"cache:{stage}")
+            os.utime(path)  # recently used: the last to be evicted
+            return value
         except InputError as exc:
             log.warning("stage cache: %s is unusable, rebuilding it (%s)", path, exc)
             path.unlink(missing_ok=True)
@@ -79,5 +83,22 @@ class StageCache:
             tmp = path.with_name(f"{path.name}.{os.getpid()}")
             pickles.dump(value, tmp, kind=f"cache:{stage}")
             os.replace(tmp, path)
+            self._evict()
         except OSError as exc:
             log.warning("stage cache: cannot store %s (%s)", path, exc)
+
+    def _evict(self) -> None:
+        """Delete the least recently used entries until the cache fits in ``max_bytes``."""
+        entries = []
+        for p in self.root.glob("*/*.pkl"):
+            try:
+                st = p.stat()
+            except OSError:  # deleted by another worker meanwhile
+                continue
+            entries.append((st.st_mtime, st.st_size, p))
+        total = sum(size for _, size, _ in entries)
+        for _, size, p in sorted(entries):
+            if total <= self.max_bytes:
+                break
+            p.unlink(missing_ok=True)
+            total -= size

@@ -77,3 +77,19 @@ def test_keys_follow_their_inputs_and_quadnav_source():
     assert content_key("maps", {"a": 1}) != content_key("maps", {"a": 2})
     assert content_key("maps", {"a": 1}) != content_key("body", {"a": 1})
     assert len(source_digest()) == 64
+
+
+def test_the_cache_keeps_under_its_size_evicting_the_least_recently_used(tmp_path):
+    import os
+    import time
+
+    cache = StageCache(tmp_path, max_bytes=3000)
+    payload = np.zeros(100)  # ~1 kB pickled
+    for i, key in enumerate(("a", "b", "c")):
+        cache.put("maps", key, payload)
+        past = time.time() - 100 + i  # a, b, c stored in that order, a while ago
+        os.utime(tmp_path / "maps" / f"{key}.pkl", (past, past))
+    assert cache.get("maps", "a") is not None  # a is now the most recent
+    cache.put("maps", "d", payload)
+    kept = sorted(p.stem for p in (tmp_path / "maps").glob("*.pkl"))
+    assert kept == ["a", "c", "d"]  # b, the least recently used, went
