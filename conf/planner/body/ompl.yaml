@@ -21,8 +21,10 @@ foot_slack_m: 0.1        # a foot's cost is the cheapest cost map cell within th
                          # not block every lattice row of states crossing it; 0 = the cost at the foot (the report)
 max_height_spread_m: null # the four feet's heights may differ by at most this (metres; null = off: an absolute
                          # spread refuses a 15 deg ramp, 0.36-0.48 m; the relief rules below are relative)
-body_clearance_m: 0.3    # ground under the torso (centre, halfway to each foot) may rise at most this above
-                         # the plane of the feet there (metres; null = off, the report's behaviour)
+body_clearance_m: 0.4    # ground under the torso (centre, halfway to each foot) may rise at most this above the plane
+                         # of the feet there (metres; null = off, the report's behaviour). Robosimian's torso box is
+                         # 0.25 m tall, its underside 0.525 m above the feet at nominal height: 0.4 leaves 0.125 m.
+                         # 0.3 refused straddling world=terraces' 1 m top tread (0.35 m above the feet on both sides)
 max_leg_offset_m: 0.15   # reach test at the crawl's torso height: the most stretched limb may be at most this
                          # far (metres) off its nominal height, given the feet's plane, its twist and
                          # torso_tilt_deg (robosimian: its 0.30 m range circles shrink to 0.15 there); null = off

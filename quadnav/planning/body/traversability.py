@@ -88,7 +88,7 @@ class StateCostConfig:
     cost_threshold: float = 0.9  # a foot over a cost above this is untraversable
     foot_slack_m: float = 0.1  # a foot's cost: the cheapest cost within this of it (0: at it)
     max_height_spread_m: float | None = None  # feet's absolute height range limit (None: off)
-    body_clearance_m: float | None = 0.3  # ground rise above the foot plane limit (None: off)
+    body_clearance_m: float | None = 0.4  # ground rise above the foot plane limit (None: off)
     max_leg_offset_m: float | None = 0.15  # reach test: a limb's vertical offset limit (None: off)
     torso_tilt_deg: float = 15.0  # the crawl's torso follows the foot plane up to this tilt
     w_side_slope: float = 2.0  # cost per tan^2 of the foot plane's roll across the heading
