@@ -27,9 +27,11 @@ body_clearance_m: 0.4    # ground under the torso (centre, halfway to each foot)
                          # 0.3 refused straddling world=terraces' 1 m top tread (0.35 m above the feet on both sides)
 max_leg_offset_m: 0.15   # reach test at the crawl's torso height: the most stretched limb may be at most this
                          # far (metres) off its nominal height, given the feet's plane, its twist and
-                         # torso_tilt_deg (robosimian: its 0.30 m range circles shrink to 0.15 there); null = off
+                         # torso_tilt_deg (robosimian: reach_model.effective_range_radius shrinks its 0.30 m range circles
+                         # to 0.24 m at 0.15 m off, 0 at its vertical_range 0.25 m); null = off
 torso_tilt_deg: 15.0     # the crawl's torso follows the feet's plane up to this tilt (degrees, [0, 90)); the
-                         # rest of a steeper plane's tilt is taken up by the limbs in height
+                         # rest of a steeper plane's tilt is taken up by the limbs in height (the gait's max_tilt_rad
+                         # is 0.35 = 20 deg: 5 deg kept in hand, as the body lattice sees the feet coarsely)
 w_side_slope: 2.0        # cost per tan^2 of the feet's plane's roll across the heading (a 20 deg side slope:
                          # 0.26 per state, ~2.6 m of flat travel per metre); 0 = off
 w_roughness: 1.0         # cost of the reach test's limb offset, per max_leg_offset_m (0..1 per state); 0 = off

@@ -21,10 +21,11 @@ lattice. Then:
   every limb reaches), so each limb is off its nominal height by its foot's distance from
   the plane (the plane's twist) plus the tilt the torso does not follow. Half the range of
   those offsets, ``need``, is what the most stretched limb must take up. A state is
-  untraversable when ``need > max_leg_offset_m`` (robosimian: its 0.30 m range circles,
-  shrunk by the vertical offset, leave 0.15 m for the torso shift there), and otherwise
+  untraversable when ``need > max_leg_offset_m`` (robosimian 0.15 m: the shared reach
+  model, ``reach_model.effective_range_radius``, shrinks its 0.30 m range circles to 0.24 m
+  there and to 0 at 0.25 m), and otherwise
   pays ``w_roughness * need / max_leg_offset_m``. A plane alone (a 15 degree ramp, at any
-  yaw) needs nothing; one foot on a 0.8 m box needs ~0.3 m; a 0.3 m step under the front
+  yaw) needs nothing; one foot on a 0.8 m box needs 0.28 m; a 0.3 m step under the front
   feet is a 13 degree plane.
 - *(optional)* the ground under the torso (centre and the midpoints towards each foot) may
   rise at most ``body_clearance_m`` above the foot plane there: a box narrow enough to fit
