@@ -55,7 +55,7 @@ from quadnav.robot.reach_model import reach_band
 CSPACE_CHOICES = ("ompl", "none")
 HEIGHT_CHOICES = ("reach", "terrain")
 # robosimian's (0.65 m nominal height) defaults of the nulls, scaled to other robots
-HEIGHT_SPAN, BODY_CLEARANCE, SLACK_TARGET = 0.3, 0.05, 0.1
+HEIGHT_SPAN, BODY_CLEARANCE, SLACK_TARGET, FOLD_MARGIN = 0.3, 0.05, 0.1, 0.05
 BODY_GROUND_RADIUS = 0.1  # metres: a body point keeps clear of the terrain within this of it
 PLANT_RADIUS = 0.01  # metres: a swing foot this close (horizontally) to a foothold is over it
 GROUND_RING = 12  # directions of the ring of points a foot's nearby terrain is sampled on
@@ -129,6 +129,7 @@ class CrawlGait(Gait):
         level_weight: float = 0.1,
         slack_scale: float = 0.01,
         slack_target: float | None = None,
+        fold_margin: float | None = None,
         swing_min_phase: float = 0.15,
         torso_rotation: str = "optimise",
         rotation: dict | None = None,
@@ -160,6 +161,7 @@ class CrawlGait(Gait):
             "height_weight": height_weight,
             "level_weight": level_weight,
             "slack_target": 0.0 if slack_target is None else slack_target,
+            "fold_margin": 0.0 if fold_margin is None else fold_margin,
         }
         for key, value in nonneg.items():
             if not (isinstance(value, int | float) and math.isfinite(value) and value >= 0):
@@ -198,6 +200,7 @@ class CrawlGait(Gait):
         self.height_span = None if height_span is None else float(height_span)
         self.body_clearance = None if body_clearance is None else float(body_clearance)
         self.slack_target = None if slack_target is None else float(slack_target)
+        self.fold_margin = None if fold_margin is None else float(fold_margin)
         self.height_weight = float(height_weight)
         self.level_weight = float(level_weight)
         self.slack_scale = float(slack_scale)
@@ -297,6 +300,7 @@ class CrawlGait(Gait):
             self.level_weight,
             self.slack_scale,
             self._scaled(self.slack_target, SLACK_TARGET, spec),
+            self._scaled(self.fold_margin, FOLD_MARGIN, spec),
         )
 
     # ---- the loop -------------------------------------------------------------------------

@@ -112,9 +112,11 @@ class TorsoPose:
         level_weight: float,
         slack_scale: float,
         slack_target: float,
+        fold_margin: float = 0.0,
     ) -> None:
         self.rotation = rotation
         self.slack_target = float(slack_target)
+        self.fold_margin = float(fold_margin)
         self.height_span = float(height_span)
         self.height_weight = float(height_weight)
         self.level_weight = float(level_weight)
@@ -126,7 +128,7 @@ class TorsoPose:
 
         pos = np.concatenate([np.broadcast_to(xy, x.shape[:-1] + (2,)), x[..., :1]], axis=-1)
         v = hip_wrist_vectors(pos, rpy_matrices(x[..., 1:]), feet, foot_rot, band, limbs)
-        return band_slack(v, band, limbs)
+        return band_slack(v, band, limbs, self.fold_margin)
 
     def choose(
         self,

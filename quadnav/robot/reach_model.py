@@ -100,11 +100,17 @@ def hip_wrist_vectors(
     return local - band.hip[limbs - 1]
 
 
-def band_slack(vectors: np.ndarray, band: ReachBand, limbs: np.ndarray | None = None) -> np.ndarray:
+def band_slack(
+    vectors: np.ndarray,
+    band: ReachBand,
+    limbs: np.ndarray | None = None,
+    fold_margin: float = 0.0,
+) -> np.ndarray:
     """``(..., k)``: how far inside its band each hip-to-wrist vector ``(..., k, 3)`` (torso
     frame, limb ``limbs[j]``, default 1..4) is, min(d - low, high - d) in metres with the
     band read bilinearly along the vector's direction; negative outside the band or towards
-    a direction the limb cannot reach at all."""
+    a direction the limb cannot reach at all. ``fold_margin`` (m) raises the band's lower
+    end: the IK reaches a folded limb whose thigh already touches the torso."""
     v = np.asarray(vectors, dtype=np.float64)
     d = np.linalg.norm(v, axis=-1)
     limbs = np.arange(1, 5) if limbs is None else np.asarray(limbs)
@@ -125,7 +131,7 @@ def band_slack(vectors: np.ndarray, band: ReachBand, limbs: np.ndarray | None = 
         t01, t11 = table[limb, ia, ie + 1], table[limb, ia1, ie + 1]
         return (1 - wa) * ((1 - we) * t00 + we * t01) + wa * ((1 - we) * t10 + we * t11)
 
-    return np.minimum(d - lookup(band.low), lookup(band.high) - d)
+    return np.minimum(d - lookup(band.low) - fold_margin, lookup(band.high) - d)
 
 
 def reach_band(model: RobotModel) -> ReachBand:
