@@ -125,6 +125,11 @@ def _leaves(tree: dict, prefix=""):
         ("random_trials", "fractal,obstacle"),
         ("terrain_suite", "flat,obstacle,blocks,terraces,fractal,cinder_blocks"),
         ("terrain_suite_sim", "flat,obstacle,blocks,terraces,fractal,cinder_blocks"),
+        ("robustness_noise", "obstacle,blocks,terraces,fractal"),
+        ("robustness_resolution", "obstacle,blocks,terraces,fractal"),
+        ("robustness_blocks", "blocks"),
+        ("robustness_terraces", "terraces"),
+        ("robustness_fractal", "fractal"),
     ],
 )
 def test_experiments_are_sweeps(name, worlds):

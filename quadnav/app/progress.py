@@ -156,12 +156,14 @@ class SweepReport(Callback):
         plots: bool = False,
         suite: bool = False,
         paper: bool = False,
+        robustness: str | None = None,
     ) -> None:
         self.by = list(by or [])
         self.with_report = with_report
         self.plots = plots
         self.suite = suite
         self.paper = paper
+        self.robustness = robustness  # a swept key: success-rate curves (quadnav.io.robustness)
 
     def on_multirun_end(self, config: DictConfig, **kwargs: Any) -> None:
         from quadnav.io.tables import main as report
@@ -171,6 +173,7 @@ class SweepReport(Callback):
             argv += ["--by", *self.by]
         argv += ["--with-report"] * self.with_report + ["--plots"] * self.plots
         argv += ["--suite"] * self.suite + ["--paper"] * self.paper
+        argv += ["--robustness", self.robustness] if self.robustness else []
         try:
             report(argv)
         except Exception as exc:  # the sweep's results are on disk; the table can be made again

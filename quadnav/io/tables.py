@@ -468,6 +468,19 @@ def parse_args(argv: Sequence[str]) -> argparse.Namespace:
         action="store_true",
         help="add the report's own numbers as rows (source = report)",
     )
+    p.add_argument(
+        "--robustness",
+        metavar="KEY",
+        help="success rate against the swept config KEY (e.g. heightmap.noise_sigma), with 95%% "
+        "Wilson intervals: robustness_KEY.csv and a PNG per world (quadnav.io.robustness)",
+    )
+    p.add_argument(
+        "--ompl-log",
+        type=Path,
+        metavar="OUT",
+        help="write OMPL benchmark logs of the body planners into OUT, one per problem, for "
+        "ompl_benchmark_statistics and Planner Arena (quadnav.io.ompl_log)",
+    )
     return p.parse_args(list(argv))
 
 
@@ -505,6 +518,16 @@ def main(argv: Sequence[str] | None = None) -> int:
         )
         return 1
     n_runs = len(df)
+    if args.ompl_log is not None:
+        from quadnav.io.ompl_log import write_logs
+
+        logs = write_logs(args.dirs, args.ompl_log)
+        print(f"quadnav-report: {len(logs)} OMPL log(s) -> {args.ompl_log}", file=sys.stderr)
+        return 0 if logs else 1
+    if args.robustness:
+        from quadnav.io.robustness import report_robustness
+
+        return report_robustness(df, args.robustness, args.out or Path(args.dirs[0]))
     if args.with_report or args.paper:
         df = pd.concat([report_rows(), df], ignore_index=True)
     try:
