@@ -105,20 +105,25 @@ class RunState:
 
 
 def run(
-    parts: Components, settings: RunSettings, out_dir: str | Path, row: dict | None = None
+    parts: Components,
+    settings: RunSettings,
+    out_dir: str | Path,
+    row: dict | None = None,
+    state: RunState | None = None,
 ) -> dict[str, Any]:
     """Run the whole pipeline into ``out_dir``; return the result row.
 
     ``row`` brings the identity columns (world, robot, backends, provenance) the caller
-    knows; it is filled with every stage's metrics and the verdict. Config and input errors
-    are written to the row and re-raised; stage failures and unexpected errors end up in the
-    row only.
+    knows; it is filled with every stage's metrics and the verdict. ``state``, when given,
+    is filled with the value objects each stage made (the caller keeps them). Config and
+    input errors are written to the row and re-raised; stage failures and unexpected errors
+    end up in the row only.
     """
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
     row = {**empty_row(), "seed": settings.seed, **(row or {})}
     row.update(status="running", success=False, failure_reasons=[], cache_hits=[])  # until judged
-    state = RunState()
+    state = RunState() if state is None else state
     stage = "world"
     complete = True
     rng = np.random.default_rng(settings.seed)

@@ -108,7 +108,12 @@ def config_yaml(cfg: DictConfig) -> str:
         return OmegaConf.to_yaml(job, resolve=False)
 
 
-def run(cfg: DictConfig, out_dir: str | Path, skip_complete: bool = True) -> dict[str, Any]:
+def run(
+    cfg: DictConfig,
+    out_dir: str | Path,
+    skip_complete: bool = True,
+    state: pipeline.RunState | None = None,
+) -> dict[str, Any]:
     """Run the whole pipeline for ``cfg`` into ``out_dir``; return the result row.
 
     A finished run directory (complete ``result.json``) is returned as is when
@@ -132,4 +137,4 @@ def run(cfg: DictConfig, out_dir: str | Path, skip_complete: bool = True) -> dic
         failed.update(failure_reasons=[], failed_stage="config", message=str(exc))
         write_result(out_dir, failed, complete=False)
         raise
-    return pipeline.run(parts, settings, out_dir, row)
+    return pipeline.run(parts, settings, out_dir, row, state)
