@@ -1,6 +1,6 @@
-"""Step-sequence planner timings on the report's three built-in worlds.
+"""Step-sequence planner timings on the report's three built-in worlds (or ``--worlds``).
 
-    PYTHONPATH=. python benchmarks/bench_steps.py [--repeat 5] [override ...]
+    PYTHONPATH=. python benchmarks/bench_steps.py [--repeat 5] [--worlds ...] [override ...]
 
 For each world it builds the inputs of the steps stage as the pipeline does (world, height,
 gradient and cost maps, scatter list, body path, robot reach), then plans the footstep
@@ -31,12 +31,15 @@ from quadnav.world.world import WorldGenerator
 from tests.world.worlds_from_conf import GENTLE_FRACTAL_OVERRIDES
 
 WORLDS = ("flat", "obstacle", "fractal")
+# the rough worlds of the clean-walk issue (fractal here is the steep default, not the pin)
+ROUGH = ("fractal_steep", "blocks", "terraces", "cinder_blocks")
 
 
 def inputs(world: str, overrides: list[str]):
-    # the gentle fractal terrain, as these timings were first taken
+    # the gentle fractal terrain, as these timings were first taken (fractal_steep: the default)
     pin = GENTLE_FRACTAL_OVERRIDES if world == "fractal" else ()
-    cfg = compose([f"world={world}", *pin, *overrides])
+    name = "fractal" if world == "fractal_steep" else world
+    cfg = compose([f"world={name}", *pin, *overrides])
     w = build(cfg.world, WorldGenerator, "world").build()
     robot = build(cfg.robot, RobotModel, "robot")
     height = build(cfg.heightmap, HeightMapper, "heightmap").build(
@@ -52,13 +55,16 @@ def inputs(world: str, overrides: list[str]):
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--repeat", type=int, default=5)
+    parser.add_argument(
+        "--worlds", nargs="+", default=list(WORLDS), help=f"worlds (also: {', '.join(ROUGH)})"
+    )
     parser.add_argument("overrides", nargs="*")
     args = parser.parse_args()
     print(
-        f"{'world':9s} {'wall best':>10s} {'wall med':>9s} {'cpu best':>9s} {'expans.':>8s} "
+        f"{'world':13s} {'wall best':>10s} {'wall med':>9s} {'cpu best':>9s} {'expans.':>8s} "
         f"{'steps':>6s} {'succ/exp':>8s} {'margin':>7s} {'scatter':>8s} {'path m':>7s}"
     )
-    for world in WORLDS:
+    for world in args.worlds:
         cfg, w, robot, maps, path = inputs(world, args.overrides)
         planner = build(cfg.planner.steps, StepPlanner, "planner/steps")
         walls, cpus = [], []
@@ -71,7 +77,7 @@ def main() -> None:
         except StageFailure as failure:
             m = failure.metrics
             print(
-                f"{world:9s} {failure.status} after {m['step_search_s'] * 1e3:.0f} ms, "
+                f"{world:13s} {failure.status} after {m['step_search_s'] * 1e3:.0f} ms, "
                 f"{m['step_expansions']} expansions: {failure.message}"
             )
             robot.close()
@@ -84,7 +90,7 @@ def main() -> None:
         )
         succ = np.mean([len(maps.scatter.within(xy, r)) for xy in plan.targets[:, :2]])
         print(
-            f"{world:9s} {min(walls) * 1e3:8.1f}ms {statistics.median(walls) * 1e3:7.1f}ms "
+            f"{world:13s} {min(walls) * 1e3:8.1f}ms {statistics.median(walls) * 1e3:7.1f}ms "
             f"{min(cpus) * 1e3:7.1f}ms {plan.expansions:8d} {plan.n_steps:6d} {succ:8.1f} "
             f"{plan.min_stability_margin_m:7.3f} "
             f"{len(maps.scatter):8d} {path.length_m:7.2f}"
