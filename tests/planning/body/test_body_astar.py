@@ -215,3 +215,29 @@ def test_built_in_worlds(name):
     else:
         straight = math.dist(world.start[:2], world.goal[:2])
         assert path.length_m > straight * 1.02  # it goes around box_a
+
+
+def test_crabbing_and_turning_cost_known_answers():
+    """From yaw 0 a 0.1 m step forwards costs 0.1, sideways 0.1 + w_crab * 0.1 (sin^2 90 = 1)
+    and backwards 0.1 (sin^2 180 = 0: not crabbing); from the 90 degree yaw plane the
+    sideways step is a forward one. A 22.5 degree turn on the spot costs its metric length
+    plus w_turn * 22.5 degrees in radians."""
+    from quadnav.planning.body.astar import MOVES
+
+    planner = AStarBodyPlanner(w_crab=2.0, w_turn=5.0)
+    lat = Lattice.around(START, REGION, 0.1, 0.1, 16)
+    cost = planner._plane_move_costs(lat)  # (16 yaw planes, 26 moves)
+
+    def move(di, dj, dk):
+        return MOVES.tolist().index([di, dj, dk])
+
+    assert cost[0, move(1, 0, 0)] == pytest.approx(0.1)
+    assert cost[0, move(0, 1, 0)] == pytest.approx(0.1 + 2.0 * 0.1)
+    assert cost[0, move(-1, 0, 0)] == pytest.approx(0.1)
+    assert cost[4, move(0, 1, 0)] == pytest.approx(0.1)  # yaw 90: sideways is forwards
+    turn = math.radians(22.5)
+    assert cost[0, move(0, 0, 1)] == pytest.approx(turn + 5.0 * turn)
+    # a straight route along the start heading pays neither: its cost is its length
+    x, _ = field()
+    flat = make_maps(np.zeros_like(x), np.zeros_like(x), REGION, 0.05)
+    assert planner.plan(flat, REGION, BASE, START, GOAL).cost == pytest.approx(7.0)
