@@ -11,6 +11,8 @@
 # robustness_fractal (results/README.md, "Robustness curves").
 defaults:
   - override /heightmap: pointcloud
+trial:
+  obstacle_layout: random       # world=obstacle lays its boxes out from the seed (as terrain_suite)
 trace:
   rate_hz: 10                    # a sweep keeps small traces
 hydra:

@@ -5,6 +5,8 @@
 # world (success rate, clean walks only, with 95 % Wilson intervals).
 #   quadnav experiment=robustness_resolution                      (4 worlds x 4 cell sizes x 5 seeds)
 #   quadnav experiment=robustness_resolution 'seed=range(20)'
+trial:
+  obstacle_layout: random       # world=obstacle lays its boxes out from the seed (as terrain_suite)
 trace:
   rate_hz: 10                    # a sweep keeps small traces
 hydra:

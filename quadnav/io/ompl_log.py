@@ -182,7 +182,7 @@ def planner_status(row: Mapping[str, Any]) -> int:
         return INVALID_START
     if status == "invalid_goal":
         return INVALID_GOAL
-    if status == "timeout" or re.search(r"budget|time_limit|time limit|expansions", message):
+    if status == "timeout" or re.search(r"ran out|budget|time_limit_s", message):
         return TIMEOUT
     if status == "no_body_path":
         return INFEASIBLE

@@ -97,8 +97,8 @@ def robustness_table(df: pd.DataFrame, key: str) -> pd.DataFrame:
             {str(o).partition("=")[0] for ovs in overrides if ovs for o in ovs} - {"experiment"}
         )
         raise KeyError(
-            f"--robustness {key}: no row sets {key} in its overrides (swept keys: "
-            f"{', '.join(keys) or 'none'}); name a key the sweep varied, e.g. heightmap.noise_sigma"
+            f"--robustness {key}: no row sets {key} in its overrides; the rows' override keys "
+            f"are: {', '.join(keys) or 'none'} (name the one the sweep varied)"
         )
     data = df.assign(_x=x, _ok=succeeded(df)).loc[x.notna()]
     numeric = all(isinstance(v, float) for v in data["_x"])
@@ -155,8 +155,8 @@ def robustness_figure(table: pd.DataFrame, key: str, world: str, path: Path) -> 
     )
     for xi, r, k, n in zip(x, rate, sub["successes"], sub["runs"], strict=True):
         ax.annotate(f"{k}/{n}", (xi, r), textcoords="offset points", xytext=(6, 6), fontsize=8)
-    if not numeric:
-        ax.set_xticks(x, [str(v) for v in values])
+    ax.set_xticks(x, [f"{v:g}" if numeric else str(v) for v in values])  # the swept values
+    ax.margins(x=0.08)
     ax.set_ylim(-0.03, 1.08)
     ax.set_xlabel(key)
     ax.set_ylabel("success rate")

@@ -234,13 +234,31 @@ def test_the_log_follows_the_documented_grammar():
     assert lines.count(".") == 2 and lines[-1] == "."
 
 
+def _no_path(message):
+    return {"failed_stage": "body", "status": "no_body_path", "message": message}
+
+
 @pytest.mark.parametrize(
     ("row", "status"),
     [
         ({"hl_search_s": 0.1, "status": "ok"}, 6),
         ({"failed_stage": "body", "status": "invalid_goal"}, 2),
-        ({"failed_stage": "body", "status": "no_body_path", "message": "budget spent"}, 4),
-        ({"failed_stage": "body", "status": "no_body_path", "message": "the goal is cut off"}, 9),
+        # quadnav's A* and OMPL planner's messages: a budget ran out (timeout), or the space did
+        (
+            _no_path(
+                "A* found no body path after 500000 expansions: max_expansions=500000 ran out"
+            ),
+            4,
+        ),
+        (_no_path("A* found no body path after 9 expansions: time_budget_s=20.0 ran out"), 4),
+        (_no_path("OMPL RRTstar found no exact body path within time_limit_s=1.0 (7 checks)"), 4),
+        (
+            _no_path(
+                "A* found no body path after 12 expansions: every reachable lattice state was "
+                "expanded: the goal is cut off"
+            ),
+            9,
+        ),
         ({"failed_stage": "body", "status": "error", "message": "boom"}, 7),
     ],
 )
