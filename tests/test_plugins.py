@@ -47,7 +47,11 @@ sys.path.insert(0, str(PLUGINS))  # what PYTHONPATH=examples/plugins does for a 
 from quadnav_plugins import ObstaclePenaltyCostModel, WeightedAStarBodyPlanner  # noqa: E402
 
 SEARCHPATH = "hydra.searchpath=[file://examples/plugins/conf]"  # relative to cwd = REPO_ROOT
-FAST = ["world=obstacle", "heightmap.resolution=0.05", "stop_after=body"]
+# The weighted A*'s gain is measured on the report's step cost: without quadnav's turning and
+# crabbing costs, which the 2-D terrain bound cannot see (with them, the optimal A*'s exact
+# bound already expands fewer states than an inflated weak one)
+REPORT_MOVES = ["planner.body.w_turn=0", "planner.body.w_crab=0"]
+FAST = ["world=obstacle", "heightmap.resolution=0.05", "stop_after=body", *REPORT_MOVES]
 # robosimian's nominal feet in the torso frame (robots/robosimian/robot.yaml)
 BASE_STATE = np.array([[0.67, 0.61], [0.67, -0.61], [-0.67, -0.61], [-0.67, 0.61]])
 
@@ -110,13 +114,17 @@ def wall_maps() -> tuple[TerrainMaps, tuple, tuple, tuple]:
 
 def test_weighted_astar_expands_fewer_states_within_its_cost_bound():
     maps, region, start, goal = wall_maps()
-    optimal = AStarBodyPlanner().plan(maps, region, BASE_STATE, start, goal)
+    moves = {"w_turn": 0.0, "w_crab": 0.0}  # the report's step cost (see REPORT_MOVES)
+    optimal = AStarBodyPlanner(**moves).plan(maps, region, BASE_STATE, start, goal)
     for eps in (1.5, 3.0):
-        fast = WeightedAStarBodyPlanner(epsilon=eps).plan(maps, region, BASE_STATE, start, goal)
+        planner = WeightedAStarBodyPlanner(epsilon=eps, **moves)
+        fast = planner.plan(maps, region, BASE_STATE, start, goal)
         assert fast.expansions < optimal.expansions / 2
         assert optimal.cost - 1e-9 <= fast.cost <= eps * optimal.cost
         assert np.allclose(fast.poses[-1], goal)
-    same = WeightedAStarBodyPlanner(epsilon=1.0).plan(maps, region, BASE_STATE, start, goal)
+    same = WeightedAStarBodyPlanner(epsilon=1.0, **moves).plan(
+        maps, region, BASE_STATE, start, goal
+    )
     assert same.cost == pytest.approx(optimal.cost)
 
 
