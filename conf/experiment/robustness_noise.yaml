@@ -20,7 +20,7 @@ hydra:
   sweeper:
     params:
       world: obstacle,blocks,terraces,fractal
-      heightmap.noise_sigma: 0.0,0.01,0.02,0.04,0.08   # metres of range noise
+      heightmap.noise_sigma: 0.0,0.005,0.01,0.02,0.04   # metres of range noise (0.04: the start pose already fails)
       seed: range(5)
   sweep:
     dir: results/sweeps/robustness_noise
