@@ -162,7 +162,7 @@ def robustness_figure(table: pd.DataFrame, key: str, world: str, path: Path) -> 
     ax.set_ylabel("success rate")
     n_runs = sorted(set(sub["runs"]))
     runs_text = f"{n_runs[0]}" if len(n_runs) == 1 else f"{n_runs[0]}-{n_runs[-1]}"
-    ax.set_title(f"{world}: success rate against {key} ({runs_text} runs per value)")
+    ax.set_title(f"{world}: success rate against {key} ({runs_text} runs per value)", fontsize=10)
     ax.grid(alpha=0.3)
     ax.legend(loc="best", fontsize=8)
     path.parent.mkdir(parents=True, exist_ok=True)
