@@ -18,7 +18,7 @@ body_clearance: null         # ... the torso's and shoulders' shapes stay this f
 height_weight: 4.0           # ... cost per m^2 of departure from that height, against metres of the limbs' reach slack
 level_weight: 0.1            # ... cost per rad^2 of roll and pitch (a level torso when reach allows)
 slack_target: null           # ... reach slack (m) each served limb (and the torso over the terrain) should keep: less costs its shortfall, more is worth nothing; null = robosimian's 0.1 scaled
-fold_margin: null            # ... the reach band's folded end raised by this (m): the IK still reaches where the thigh touches the torso; null = robosimian's 0.05 scaled
+fold_margin: null            # ... the reach band's folded end raised by this for the slack target, by half of it for the hard barrier (m): the IK still reaches where the thigh touches the torso; null = robosimian's 0.05 scaled
 slack_scale: 0.01            # ... softness of that hinge (m)
 torso_rotation: optimise     # optimise | fixed (fixed = roll = pitch = 0, yaw = heading: the report)
 rotation:                    # the torso attitude's bounds (searched when torso_rotation=optimise)

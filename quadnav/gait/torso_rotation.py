@@ -122,13 +122,13 @@ class TorsoPose:
         self.level_weight = float(level_weight)
         self.slack_scale = float(slack_scale)
 
-    def slack(self, x, xy, feet, foot_rot, limbs, band) -> np.ndarray:
+    def slack(self, x, xy, feet, foot_rot, limbs, band, fold_margin: float = 0.0) -> np.ndarray:
         """``(..., k)`` band slack of each served foot for candidates ``x (..., 4)``."""
         from quadnav.robot.reach_model import band_slack, hip_wrist_vectors
 
         pos = np.concatenate([np.broadcast_to(xy, x.shape[:-1] + (2,)), x[..., :1]], axis=-1)
         v = hip_wrist_vectors(pos, rpy_matrices(x[..., 1:]), feet, foot_rot, band, limbs)
-        return band_slack(v, band, limbs, self.fold_margin)
+        return band_slack(v, band, limbs, fold_margin)
 
     def choose(
         self,
@@ -187,17 +187,23 @@ class TorsoPose:
         hard = HARD_SLACK * float(np.max(band.nominal))
 
         def cost(x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-            s = self.slack(x, xy, feet, foot_rot, limbs, band)
+            s = self.slack(x, xy, feet, foot_rot, limbs, band, 0.5 * self.fold_margin)
+            # the soft target counts the folded end raised by fold_margin (where the thigh
+            # may touch the torso: the band knows only the IK), the hard barrier half of it,
+            # so a limb that needs nearly its whole range still gets it
+            soft = self.slack(x, xy, feet, foot_rot, limbs, band, self.fold_margin)
             if body is not None:
                 # world z of each body point: z + (R p)_z, the third row of R
                 rz = rpy_matrices(x[..., 1:])[..., 2, :]
-                s = np.concatenate([s, x[..., :1] + rz @ body.T - ground], axis=-1)
+                clear = x[..., :1] + rz @ body.T - ground
+                s = np.concatenate([s, clear], axis=-1)
+                soft = np.concatenate([soft, clear], axis=-1)
             d = x - prev
             # a soft hinge per limb: slack beyond the target is worth nothing (the height
             # and attitude then stay near their priors), a limb short of it costs about
             # its shortfall, so the tightest limbs decide
             tau = self.slack_scale
-            c = tau * np.sum(np.logaddexp(0.0, (self.slack_target - s) / tau), axis=-1)
+            c = tau * np.sum(np.logaddexp(0.0, (self.slack_target - soft) / tau), axis=-1)
             c = c + HARD_WEIGHT * tau * np.sum(np.logaddexp(0.0, (hard - s) / tau), axis=-1)
             c = c + smooth * np.sum(d[..., 1:] ** 2, axis=-1)
             c = c + self.height_weight * (x[..., 0] - z_guess) ** 2
