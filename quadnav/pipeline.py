@@ -211,7 +211,10 @@ def _run_stage(
             _store(settings, "body", key, path)
         state.body_path = path
         row.update(
-            hl_search_s=path.search_s, hl_expansions=path.expansions, path_length_m=path.length_m
+            hl_search_s=path.search_s,
+            hl_expansions=path.expansions,
+            path_length_m=path.length_m,
+            body_path_cost=path.cost,
         )
     elif stage == "steps":
         world, robot = state.world, state.robot

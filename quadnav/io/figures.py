@@ -252,13 +252,15 @@ def sweep_figures(df, out_dir: str | Path) -> list[Path]:
     written.append(_save(fig, out_dir / "search_time.png"))
 
     fig, (ax,) = _figure(6, 4)
-    ok = data.assign(success=(data["status"] == "ok").astype(float))
+    from quadnav.io.tables import succeeded  # (pandas: only sweep figures need it)
+
+    ok = data.assign(success=succeeded(data).astype(float))
     for i, p in enumerate(planners):
         rate = ok[ok["planner_body"] == p].groupby("world")["success"].mean().reindex(worlds)
         ax.bar(x + (i - (len(planners) - 1) / 2) * width, rate, width, label=p)
     ax.set_xticks(x, worlds)
     ax.set_ylim(0, 1.05)
-    ax.set_ylabel("success rate (status ok)")
+    ax.set_ylabel("success rate (clean walks)")
     ax.legend(title="planner/body", fontsize=8)
     written.append(_save(fig, out_dir / "success_rate.png"))
     return written
