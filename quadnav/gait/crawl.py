@@ -56,7 +56,27 @@ CSPACE_CHOICES = ("ompl", "none")
 HEIGHT_CHOICES = ("reach", "terrain")
 # robosimian's (0.65 m nominal height) defaults of the nulls, scaled to other robots
 HEIGHT_SPAN, BODY_CLEARANCE, SLACK_TARGET, FOLD_MARGIN = 0.3, 0.05, 0.1, 0.05
-BODY_GROUND_RADIUS = 0.1  # metres: a body point keeps clear of the terrain within this of it
+BODY_GROUND_RADIUS = 0.1
+# _clear_pose's nudges of a waypoint whose stance touches something, nearest first:
+# (dx, dy, dz) m and (droll, dpitch, dyaw) rad
+_Z, _R = np.zeros(3), np.zeros(3)
+POSE_NUDGES = tuple(
+    (_Z + np.array(d), _R + np.array(r))
+    for d, r in (
+        ((0, 0, 0.03), (0, 0, 0)),
+        ((0, 0, -0.03), (0, 0, 0)),
+        ((0, 0, 0), (0, 0, 0.05)),
+        ((0, 0, 0), (0, 0, -0.05)),
+        ((0.03, 0, 0), (0, 0, 0)),
+        ((-0.03, 0, 0), (0, 0, 0)),
+        ((0, 0.03, 0), (0, 0, 0)),
+        ((0, -0.03, 0), (0, 0, 0)),
+        ((0, 0, 0.06), (0, 0, 0)),
+        ((0, 0, -0.06), (0, 0, 0)),
+        ((0, 0, 0), (0, 0, 0.1)),
+        ((0, 0, 0), (0, 0, -0.1)),
+    )
+)  # metres: a body point keeps clear of the terrain within this of it
 PLANT_RADIUS = 0.01  # metres: a swing foot this close (horizontally) to a foothold is over it
 GROUND_RING = 12  # directions of the ring of points a foot's nearby terrain is sampled on
 COM_CHOICES = ("torso", "links")
@@ -249,7 +269,8 @@ class CrawlGait(Gait):
         A plan's foothold height is the map's under the foot's centre; beside or across an
         edge the sphere then sits in the terrain (the stance rule allows 2 cm). Resting on
         it, the sole is at max over the terrain within the radius of h - (r - sqrt(r^2 - d^2)),
-        d the point's distance from the centre: never below the plan's, the same on a plane.
+        d the point's distance from the centre: never below the plan's, the same on a plane,
+        and at most a radius above it (more is a wall beside the foot).
         """
         angles = np.linspace(0.0, 2 * np.pi, GROUND_RING, endpoint=False)
         ring = np.column_stack([np.cos(angles), np.sin(angles)])
@@ -262,7 +283,10 @@ class CrawlGait(Gait):
             h = maps.height.value_at(pts[..., 0], pts[..., 1], outside=np.nan)
             top = np.max(np.where(np.isfinite(h), h - drop, -np.inf), axis=-1)
             out = feet.copy()
-            out[..., 2] = np.maximum(feet[..., 2], top)
+            # a rise of more than the radius is a wall beside the foot, not an edge under it:
+            # the sphere cannot rest there, and the plan's height is kept
+            rise = top - feet[..., 2]
+            out[..., 2] = np.where((rise > 0) & (rise <= radius), top, feet[..., 2])
             return out
 
         return dataclasses.replace(
@@ -459,6 +483,9 @@ class CrawlGait(Gait):
             before = plan.before(k) if leg else last
             if point.target is not None and point.target.empty:
                 flags.append(f"step {k}: empty support region (leg {leg}); fallback target used")
+            if self.check_collisions:
+                after = plan.stances[k] if leg else last
+                point = self._clear_pose(point, before, after, quats, robot, collision, state)
             shift = self._shift(state["torso"], point.centre, point.rpy, before, quats, k, maps)
             self._execute(shift, robot, collision, spec, state, track, cspace_log)
             if not leg:  # the final settle
@@ -479,6 +506,29 @@ class CrawlGait(Gait):
         # it is small, the IK had little room
         motion.extras["waypoint_reach_slack_m"] = np.array([p.slack for p in points])
         return motion
+
+    def _clear_pose(self, point, before, after, quats, robot, collision, state) -> Waypoint:
+        """``point``, or the nearest of a few nudged poses, whose stance before and after the
+        step solve and are collision-free. The reach model knows no shins: beside a box or
+        a block a stance shin can touch it at the chosen pose, and a few centimetres or
+        degrees clear it. One IK and one check per waypoint when the pose is clear."""
+        use_quats = quats if robot.spec.foot_orientation else None
+
+        def clear(centre: np.ndarray, rpy: np.ndarray) -> bool:
+            torso = np.concatenate([centre, Rotation.from_euler("xyz", rpy).as_quat()])
+            for feet in (before, after):
+                res = robot.ik(torso, feet, use_quats, seed=state["q"])
+                if not (res.ok and self._free(collision, torso, res.q, np.ones(4, bool))):
+                    return False
+            return True
+
+        if clear(point.centre, point.rpy):
+            return point
+        for dxyz, drpy in POSE_NUDGES:
+            centre, rpy = point.centre + dxyz, point.rpy + drpy
+            if clear(centre, rpy):
+                return dataclasses.replace(point, centre=centre, rpy=rpy)
+        return point
 
     def _uprights(self, robot, q_nominal: np.ndarray) -> np.ndarray:
         """Each foot's rotation relative to the torso on flat ground (the report's U, per robot)."""
