@@ -483,7 +483,7 @@ class CrawlGait(Gait):
             before = plan.before(k) if leg else last
             if point.target is not None and point.target.empty:
                 flags.append(f"step {k}: empty support region (leg {leg}); fallback target used")
-            if self.check_collisions:
+            if self.check_collisions and self.torso_height == "reach":  # terrain: the report's
                 after = plan.stances[k] if leg else last
                 point = self._clear_pose(point, before, after, quats, robot, collision, state)
             shift = self._shift(state["torso"], point.centre, point.rpy, before, quats, k, maps)
