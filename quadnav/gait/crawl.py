@@ -907,7 +907,14 @@ def _body_points(robot) -> np.ndarray:
                 )
             homo = np.column_stack([local, np.ones(len(local))])
             out.append((pose @ shape.origin @ homo.T).T[:, :3])
-    return np.vstack(out) if out else np.zeros((0, 3))
+    if not out:
+        return np.zeros((0, 3))
+    pts = np.vstack(out)
+    # a point with another straight below it (within 1 cm) never touches the terrain first
+    # at the tilts allowed: only the undersides are kept (robosimian: 104 -> 52 points)
+    dxy = np.hypot(*(pts[:, None, :2] - pts[None, :, :2]).transpose(2, 0, 1))
+    below = (dxy < 0.01) & (pts[None, :, 2] < pts[:, None, 2] - 1e-6)
+    return pts[~below.any(axis=1)]
 
 
 def _not_better(new: tuple, old: tuple) -> bool:

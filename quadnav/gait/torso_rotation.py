@@ -124,11 +124,16 @@ class TorsoPose:
 
     def slack(self, x, xy, feet, foot_rot, limbs, band, fold_margin: float = 0.0) -> np.ndarray:
         """``(..., k)`` band slack of each served foot for candidates ``x (..., 4)``."""
-        from quadnav.robot.reach_model import band_slack, hip_wrist_vectors
+        d, low, high = self.bounds(x, xy, feet, foot_rot, limbs, band)
+        return np.minimum(d - low - fold_margin, high - d)
+
+    def bounds(self, x, xy, feet, foot_rot, limbs, band):
+        """``(distance, low, high)`` of each served limb (``reach_model.band_bounds``)."""
+        from quadnav.robot.reach_model import band_bounds, hip_wrist_vectors
 
         pos = np.concatenate([np.broadcast_to(xy, x.shape[:-1] + (2,)), x[..., :1]], axis=-1)
         v = hip_wrist_vectors(pos, rpy_matrices(x[..., 1:]), feet, foot_rot, band, limbs)
-        return band_slack(v, band, limbs, fold_margin)
+        return band_bounds(v, band, limbs)
 
     def choose(
         self,
@@ -187,11 +192,12 @@ class TorsoPose:
         hard = HARD_SLACK * float(np.max(band.nominal))
 
         def cost(x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-            s = self.slack(x, xy, feet, foot_rot, limbs, band, 0.5 * self.fold_margin)
+            d, low, high = self.bounds(x, xy, feet, foot_rot, limbs, band)
             # the soft target counts the folded end raised by fold_margin (where the thigh
             # may touch the torso: the band knows only the IK), the hard barrier half of it,
             # so a limb that needs nearly its whole range still gets it
-            soft = self.slack(x, xy, feet, foot_rot, limbs, band, self.fold_margin)
+            s = np.minimum(d - low - 0.5 * self.fold_margin, high - d)
+            soft = np.minimum(d - low - self.fold_margin, high - d)
             if body is not None:
                 # world z of each body point: z + (R p)_z, the third row of R
                 rz = rpy_matrices(x[..., 1:])[..., 2, :]

@@ -100,17 +100,13 @@ def hip_wrist_vectors(
     return local - band.hip[limbs - 1]
 
 
-def band_slack(
-    vectors: np.ndarray,
-    band: ReachBand,
-    limbs: np.ndarray | None = None,
-    fold_margin: float = 0.0,
-) -> np.ndarray:
-    """``(..., k)``: how far inside its band each hip-to-wrist vector ``(..., k, 3)`` (torso
-    frame, limb ``limbs[j]``, default 1..4) is, min(d - low, high - d) in metres with the
-    band read bilinearly along the vector's direction; negative outside the band or towards
-    a direction the limb cannot reach at all. ``fold_margin`` (m) raises the band's lower
-    end: the IK reaches a folded limb whose thigh already touches the torso."""
+def band_bounds(
+    vectors: np.ndarray, band: ReachBand, limbs: np.ndarray | None = None
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """``(distance, low, high)``, each ``(..., k)``: the length of each hip-to-wrist vector
+    ``(..., k, 3)`` (torso frame, limb ``limbs[j]``, default 1..4) and its limb's band along
+    that direction, read bilinearly (``low > high`` towards a direction the limb cannot
+    reach at all)."""
     v = np.asarray(vectors, dtype=np.float64)
     d = np.linalg.norm(v, axis=-1)
     limbs = np.arange(1, 5) if limbs is None else np.asarray(limbs)
@@ -131,7 +127,22 @@ def band_slack(
         t01, t11 = table[limb, ia, ie + 1], table[limb, ia1, ie + 1]
         return (1 - wa) * ((1 - we) * t00 + we * t01) + wa * ((1 - we) * t10 + we * t11)
 
-    return np.minimum(d - lookup(band.low) - fold_margin, lookup(band.high) - d)
+    return d, lookup(band.low), lookup(band.high)
+
+
+def band_slack(
+    vectors: np.ndarray,
+    band: ReachBand,
+    limbs: np.ndarray | None = None,
+    fold_margin: float = 0.0,
+) -> np.ndarray:
+    """``(..., k)``: how far inside its band each hip-to-wrist vector ``(..., k, 3)`` (torso
+    frame, limb ``limbs[j]``, default 1..4) is, min(d - low, high - d) in metres
+    (``band_bounds``); negative outside the band or towards a direction the limb cannot
+    reach at all. ``fold_margin`` (m) raises the band's lower end: the IK reaches a folded
+    limb whose thigh already touches the torso."""
+    d, low, high = band_bounds(vectors, band, limbs)
+    return np.minimum(d - low - fold_margin, high - d)
 
 
 def reach_band(model: RobotModel) -> ReachBand:
