@@ -26,8 +26,18 @@ SHORT_RAMP = (
 )
 
 
+LAIKAGO_SHINS = pytest.mark.xfail(
+    strict=True,
+    reason="laikago's lower-leg boxes, 1.7 mm above flat ground in its nominal pose, come within "
+    "the 1 mm contact margin of a 10 deg slope: an environment collision, so not a clean walk "
+    "(it was counted 'ok' before success meant a clean walk); open in issue 15",
+)
+
+
 @pytest.mark.slow
-@pytest.mark.parametrize("robot", ["robosimian", "laikago", "a1"])
+@pytest.mark.parametrize(
+    "robot", ["robosimian", pytest.param("laikago", marks=LAIKAGO_SHINS), "a1"]
+)
 def test_each_robot_climbs_the_ramp(robot, tmp_path):
     cfg = compose([*SHORT_RAMP, f"robot={robot}", f"hydra.run.dir={tmp_path / 'run'}"])
     row = runner.run(cfg, tmp_path / "run", skip_complete=False)

@@ -24,7 +24,10 @@ planner:
 scatter:
   granularity: 0.06              # X_STEP_SIZE_FS_SCATTER = Y_STEP_SIZE_FS_SCATTER = .06
 gait:
-  support_margin: 0.05           # SUPPORT_TRIANGLE_SAFETY_MARGIN = .05
+  step_height: 0.35              # STEP_HEIGHT = .35: a factor on the step distance D (h 4 d (D - d) / D) ...
+  swing_height: per_distance     # ... so the apex is 0.35 D (0.06 m for D = 0.175), not 0.35 m
+robot:
+  support_margin: 0.05           # SUPPORT_TRIANGLE_SAFETY_MARGIN = .05 (the crawl and the step planner alike)
 # Not mapped (no quadnav key), with their values in the code:
 #   CMAP_STEP_SIZEX = CMAP_STEP_SIZEY = .04   (cost map on its own 4 cm grid; quadnav's is the height map's)
 #   CMAP_NORMALIZED_MAX_VALUE = 1.0 (quadnav normalises to 1 too), CMAP_STEP_COSTFN_DIF_SLOPE_COEFF = 2.0,

@@ -2,11 +2,11 @@
 _target_: quadnav.gait.crawl.CrawlGait
 rate_hz: 100                 # control rate (ticks per second of motion)
 step_height: null            # swing apex above the chord between the footholds (m); null = the robot's step_height (robosimian: the report's 0.12)
+swing_height: apex           # apex: step_height is the swing's height; per_distance: a factor on the horizontal step distance D (apex = step_height x D, the report's code)
 swing_duration_s: 1.0        # time a foot is in the air (s)
 shift_speed: 0.25            # mean torso speed during a shift (m/s)
 shift_min_duration_s: 0.4    # shortest torso shift (s)
 max_rotation_rate: 0.5       # bound on the torso's angular speed, i.e. change per tick x rate (rad/s)
-support_margin: null         # the support triangle is shrunk by this before the centroid is taken (m); null = the robot's support_margin (robosimian 0.05)
 swing_clearance: 0.05        # the foot crosses this far above the terrain within its radius (m): it lifts straight up, crosses, sets straight down
 max_step_height: 0.3         # ... but never lifts more than this above the higher foothold (m)
 swing_min_phase: 0.15        # least share of a swing's time for each of lift, cross and lower (in (0, 1/3))

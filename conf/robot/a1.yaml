@@ -7,3 +7,4 @@ ik_angle_tolerance: 1.0e-3  # radians: the same for commanded foot orientations
 ik_max_iterations: 60   # damped-least-squares iterations before IK reports failure
 ik_damping: 0.01        # DLS damping (metres): bounds the steps near singularities
 reach_cache_dir: ~/.cache/quadnav/reach  # sampled reach cached here (null: memory only)
+support_margin: null    # support-triangle safety margin (m) for the crawl and the step planner's torso-shift check alike; null = robots/<name>/robot.yaml's

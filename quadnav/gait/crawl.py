@@ -51,7 +51,9 @@ from quadnav.gait.torso_rotation import TorsoPose, TorsoRotation
 from quadnav.maps.terrain import TerrainMaps
 from quadnav.planning.steps.base import FootstepPlan
 from quadnav.robot.reach_model import reach_band
+from quadnav.validate import one_of
 
+SWING_HEIGHTS = ("apex", "per_distance")
 CSPACE_CHOICES = ("ompl", "none")
 HEIGHT_CHOICES = ("reach", "terrain")
 # robosimian's (0.65 m nominal height) defaults of the nulls, scaled to other robots
@@ -133,11 +135,11 @@ class CrawlGait(Gait):
         self,
         rate_hz: float = 100.0,
         step_height: float | None = None,
+        swing_height: str = "apex",
         swing_duration_s: float = 1.0,
         shift_speed: float = 0.25,
         shift_min_duration_s: float = 0.4,
         max_rotation_rate: float = 0.5,
-        support_margin: float | None = None,
         swing_clearance: float = 0.05,
         max_step_height: float = 0.3,
         height_window: float = 0.2,
@@ -171,7 +173,6 @@ class CrawlGait(Gait):
                 raise ConfigError(f"gait.{key}={value}: must be a number > 0")
         nonneg = {
             "step_height": 0.0 if step_height is None else step_height,  # None: the robot's
-            "support_margin": 0.0 if support_margin is None else support_margin,
             "swing_clearance": swing_clearance,
             "max_step_height": max_step_height,
             "height_window": height_window,
@@ -205,12 +206,13 @@ class CrawlGait(Gait):
         self.dt = 1.0 / float(rate_hz)
         # None: the robot's RobotSpec.step_height (robosimian: the report's 0.12 m)
         self.step_height = None if step_height is None else float(step_height)
+        # apex: step_height is the swing's height (m); per_distance: a factor on the horizontal
+        # step distance D, apex = step_height * D (the report's code: h 4 d (D - d) / D)
+        self.swing_height = one_of(swing_height, "gait.swing_height", SWING_HEIGHTS)
         self.swing_duration_s = float(swing_duration_s)
         self.shift_speed = float(shift_speed)
         self.shift_min_duration_s = float(shift_min_duration_s)
         self.max_rotation_rate = float(max_rotation_rate)
-        # None: the robot's RobotSpec.support_margin (robosimian: 0.05 m)
-        self.support_margin = None if support_margin is None else float(support_margin)
         self.swing_clearance = float(swing_clearance)
         self.max_step_height = float(max_step_height)
         self.height_window = float(height_window)
@@ -304,7 +306,10 @@ class CrawlGait(Gait):
     def _lift(self, maps: TerrainMaps, p0, pf, apex: float, radius: float) -> float:
         """The swing's lift above its higher foothold: clear of the terrain within the foot's
         radius all along the horizontal path, footholds included."""
-        u = np.linspace(0.0, 1.0, max(2, int(np.ceil(np.hypot(*(pf[:2] - p0[:2])) / 0.02)) + 1))
+        distance = float(np.hypot(*(pf[:2] - p0[:2])))
+        if self.swing_height == "per_distance":
+            apex = apex * distance
+        u = np.linspace(0.0, 1.0, max(2, int(np.ceil(distance / 0.02)) + 1))
         path = p0[None, :2] + u[:, None] * (pf[:2] - p0[:2])[None]
         ground = self._ground_max(maps, path, radius)
         return lift_clearance(p0, pf, apex, ground, self.swing_clearance, self.max_step_height)
@@ -343,7 +348,9 @@ class CrawlGait(Gait):
         base = spec.base_state
         nominal_h = float(spec.nominal_height)
         radii = np.asarray(robot.reach.range_radius, dtype=np.float64)
-        shrink = self.support_margin if self.support_margin is not None else spec.support_margin
+        # the robot's, as the step planner's torso-shift check reads it: one number for both
+        # (robot.support_margin overrides robots/<name>/robot.yaml's)
+        shrink = float(spec.support_margin)
         apex = self.step_height if self.step_height is not None else float(spec.step_height)
         band = reach_band(robot)
         pose = self._pose(spec)

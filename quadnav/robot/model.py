@@ -14,6 +14,7 @@ Conventions (shared by every stage):
 
 from __future__ import annotations
 
+import dataclasses
 from functools import cached_property
 from pathlib import Path
 
@@ -33,6 +34,7 @@ from quadnav.robot.transforms import (
     yaw_of,
 )
 from quadnav.robot.urdf import MOVABLE, Shape
+from quadnav.validate import number
 
 EZ = np.array([0.0, 0.0, 1.0])
 # ik_batch's coarse pass solves every this many ticks from the seed; the fine pass starts
@@ -56,6 +58,7 @@ class RobotModel:
         ik_max_iterations: int = 60,
         ik_damping: float = 0.01,
         reach_cache_dir: str | None = "~/.cache/quadnav/reach",
+        support_margin: float | None = None,
     ) -> None:
         for key, value in (
             ("ik_tolerance", ik_tolerance),
@@ -68,6 +71,11 @@ class RobotModel:
             raise ConfigError(f"robot.ik_max_iterations={ik_max_iterations}: must be >= 1")
         self.file = load_robot_file(spec)
         self.spec: RobotSpec = self.file.spec
+        if support_margin is not None:
+            # resolved once, here: the step planner's torso-shift check and the crawl both
+            # read spec.support_margin, so the two stages can never disagree on it
+            margin = number(support_margin, "robot.support_margin", ge=0.0, unit="metres")
+            self.spec = dataclasses.replace(self.spec, support_margin=margin)
         self.name = name or self.spec.name
         self.urdf = self.file.urdf
         self.reach_cache_dir = reach_cache_dir

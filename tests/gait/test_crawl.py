@@ -116,3 +116,20 @@ def test_infeasible_step_counts_ik_failures_and_does_not_raise(robot, flat):
 def test_bad_parameters_name_the_key(key, value):
     with pytest.raises(ConfigError, match=f"gait.{key}={value}"):
         CrawlGait(**{key: value})
+
+
+def test_per_distance_swing_height_is_a_factor_on_the_step_distance():
+    """The report's code: h 4 d (D - d) / D, an apex of h D (0.35 x 0.175 m = 0.061 m), where
+    quadnav's default takes step_height as the apex itself (capped by max_step_height)."""
+    from quadnav.gait.crawl import CrawlGait
+    from quadnav.maps.grid_map import GridMap
+    from quadnav.maps.report_cost import ReportCostModel
+    from quadnav.maps.terrain import terrain_maps
+
+    flat = terrain_maps(GridMap.from_region((0, 0, 2, 2), 0.02, fill=0.0), ReportCostModel())
+    p0, pf = np.array([0.5, 1.0, 0.0]), np.array([0.675, 1.0, 0.0])
+    code = CrawlGait(step_height=0.35, swing_height="per_distance")
+    assert code._lift(flat, p0, pf, 0.35, 0.05) == pytest.approx(0.35 * 0.175)
+    assert CrawlGait(step_height=0.35)._lift(flat, p0, pf, 0.35, 0.05) == pytest.approx(0.3)
+    with pytest.raises(ConfigError, match="gait.swing_height='x': must be one of apex"):
+        CrawlGait(swing_height="x")
