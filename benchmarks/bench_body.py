@@ -23,7 +23,7 @@ import time
 import numpy as np
 from omegaconf import OmegaConf
 
-from quadnav.config import build
+from quadnav.app.config import build
 from quadnav.errors import StageFailure
 from quadnav.maps.cost import CostModel
 from quadnav.maps.height import HeightMapper

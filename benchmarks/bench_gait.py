@@ -29,8 +29,8 @@ sys.path.insert(0, str(REPO / "tests" / "gait"))
 
 from conftest import option, world_and_maps  # noqa: E402
 
+from quadnav.app.config import build  # noqa: E402
 from quadnav.collision.base import CollisionChecker  # noqa: E402
-from quadnav.config import build  # noqa: E402
 from quadnav.gait.crawl import CrawlGait  # noqa: E402
 from quadnav.gait.hand_plan import straight_crawl  # noqa: E402
 from quadnav.pipeline import motion_metrics  # noqa: E402

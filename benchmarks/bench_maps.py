@@ -17,7 +17,7 @@ from collections.abc import Callable
 import numpy as np
 from omegaconf import OmegaConf
 
-from quadnav.config import build
+from quadnav.app.config import build
 from quadnav.maps.gradient import gradient_map
 from quadnav.maps.pybullet_heightmap import PybulletHeightMapper
 from quadnav.maps.report_cost import ReportCostModel

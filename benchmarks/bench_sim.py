@@ -19,7 +19,7 @@ import tempfile
 import time
 from pathlib import Path
 
-from quadnav.config import compose
+from quadnav.app.config import compose
 from quadnav.app.runner import run
 from tests.world.worlds_from_conf import GENTLE_FRACTAL_OVERRIDES
 

@@ -19,7 +19,7 @@ import time
 
 import numpy as np
 
-from quadnav.config import build, compose
+from quadnav.app.config import build, compose
 from quadnav.errors import StageFailure
 from quadnav.maps.cost import CostModel
 from quadnav.maps.height import HeightMapper

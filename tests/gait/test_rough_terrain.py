@@ -7,13 +7,13 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from conftest import world_and_maps
 
 from quadnav.collision.pybullet_backend import PybulletChecker
 from quadnav.gait.crawl import CrawlGait
 from quadnav.gait.hand_plan import straight_crawl
 from quadnav.gait.swing import swing_arc
 from quadnav.planning.steps.base import FootstepPlan
+from tests.gait.gait_worlds import world_and_maps
 
 
 def walk(robot, world, maps, plan, **gait):

@@ -7,7 +7,7 @@ import pytest
 import trimesh
 from omegaconf import OmegaConf
 
-from quadnav.config import build
+from quadnav.app.config import build
 from quadnav.errors import ConfigError
 from quadnav.maps.cost import CostModel
 from quadnav.maps.height import HeightMapper

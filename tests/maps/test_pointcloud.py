@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 import trimesh
 
-from quadnav.config import build
+from quadnav.app.config import build
 from quadnav.errors import ConfigError, InputError
 from quadnav.maps.gradient import gradient_map
 from quadnav.maps.grid_map import GridMap

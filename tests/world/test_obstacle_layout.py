@@ -6,8 +6,8 @@ import numpy as np
 import pytest
 
 from quadnav.errors import ConfigError
-from quadnav.trials import trial_poses
 from quadnav.world.obstacle import ObstacleWorld, segment_crosses
+from quadnav.world.poses import trial_poses
 
 REGION = [0.0, 0.0, 10.0, 6.0]
 START, GOAL = [1.5, 3.0, 0.0], [8.5, 3.0, 0.0]

@@ -7,8 +7,8 @@ import numpy as np
 import pytest
 from omegaconf import OmegaConf
 
+from quadnav.app.config import build
 from quadnav.collision.base import CollisionChecker
-from quadnav.config import build
 from quadnav.maps.trimesh_heightmap import TrimeshHeightMapper
 from quadnav.paths import CONF_DIR
 from tests.world.worlds_from_conf import make_world, world_generator

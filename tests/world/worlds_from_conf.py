@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from omegaconf import OmegaConf
 
-from quadnav.config import build
+from quadnav.app.config import build
 from quadnav.paths import CONF_DIR
 from quadnav.world.world import World, WorldGenerator
 

@@ -64,7 +64,7 @@ def walled_maps() -> TerrainMaps:
 
 def real_world_maps(name: str):
     """(World, TerrainMaps) of a built-in world with the default height mapper and cost model."""
-    from quadnav.config import build
+    from quadnav.app.config import build
     from quadnav.maps.cost import CostModel
     from quadnav.maps.height import HeightMapper
     from quadnav.paths import CONF_DIR

@@ -9,7 +9,7 @@ import pytest
 from body_worlds import BASE, GOAL, REGION, START, feet_heights, real_world_maps
 from omegaconf import OmegaConf
 
-from quadnav.config import build
+from quadnav.app.config import build
 from quadnav.errors import ConfigError, StageFailure
 from quadnav.paths import CONF_DIR
 from quadnav.planning.body.base import BodyPlanner

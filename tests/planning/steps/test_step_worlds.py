@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 from hydra.core.global_hydra import GlobalHydra
 
-from quadnav.config import build, compose
+from quadnav.app.config import build, compose
 from quadnav.errors import StageFailure
 from quadnav.gait.support_region import fit_torso_xy_yaw, torso_target
 from quadnav.maps.cost import CostModel
