@@ -273,13 +273,13 @@ def judge(row: dict[str, Any], state: RunState, tolerance: float) -> None:
 
 def _describe(reason: str, row: dict[str, Any]) -> str:
     detail = {
-        "off_goal": lambda: f"{row.get('goal_err_m') or float('nan'):.2f} m from the goal",
+        "off_goal": lambda: f"{row.get('goal_err_m') or float('nan'):.3g} m from the goal",
         "ik_failure": lambda: f"{row.get('ik_failures')} ticks",
         "self_collision": lambda: f"{row.get('self_collision_s') or 0:.2f} s",
         "env_collision": lambda: f"{row.get('env_collision_s') or 0:.2f} s",
         "unstable": lambda: f"margin {row.get('min_stability_margin_m') or float('nan'):.3f} m",
         "sim_fell": lambda: str(row.get("sim_fall_reason") or "fell"),
-        "sim_off_goal": lambda: f"{row.get('sim_goal_err_m') or float('nan'):.2f} m from the goal",
+        "sim_off_goal": lambda: f"{row.get('sim_goal_err_m') or float('nan'):.3g} m from the goal",
     }[reason]()
     return f"{reason} ({detail})"
 

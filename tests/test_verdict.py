@@ -74,6 +74,8 @@ MADE_TO_FAIL = {
     "env_collision": ["collision.contact_margin=0.2"],
     # a torso that tilts by a thousandth of a degree has fallen (the replay tilts ~0.07 deg)
     "sim_fell": ["sim=pybullet", "sim.fall_tilt_deg=0.001"],
+    # the kinematic walk ends exactly on the goal; the replay, standing, some tenths of a mm off
+    "sim_off_goal": ["sim=pybullet", "goal_tolerance_m=0.0001"],
 }
 
 
