@@ -1,42 +1,52 @@
-"""``results/paper_table.md`` is what ``quadnav experiment=paper`` produces (up to timing noise).
+"""``results/paper_table.md`` and ``.csv`` are what ``quadnav experiment=paper`` produces
+(up to timing noise).
 
 The whole experiment takes minutes, so this re-runs its planning stages (``stop_after=steps``)
-on each of the report's worlds and compares the deterministic columns with the committed
-table: expansions, steps and path length. The motion columns (IK failures, collision
+for quadnav's defaults on each world and compares the deterministic columns with the
+committed CSV: expansions, steps and path length. The motion columns (IK failures, collision
 seconds) come from the same plans; they are checked end to end by tests/gait. To update the
-table on purpose, run ``quadnav experiment=paper`` and copy ``results/sweeps/paper/table.md``
-under the heading of ``results/paper_table.md``.
+table on purpose, run ``quadnav experiment=paper`` and copy ``results/sweeps/paper/
+paper_table.md`` and ``paper_table.csv`` into ``results/`` (the markdown under its heading).
 """
 
 from __future__ import annotations
 
+import ast
 from pathlib import Path
 
+import pandas as pd
 import pytest
 
 from quadnav.app.runner import run
 from quadnav.paths import REPO_ROOT
 
-TABLE = REPO_ROOT / "results" / "paper_table.md"
+TABLE = REPO_ROOT / "results" / "paper_table.csv"
+WORLDS = ["flat", "obstacle", "fractal", "blocks", "terraces"]
 
 
-def _rows() -> dict[str, dict[str, str]]:
-    lines = [line for line in TABLE.read_text().splitlines() if line.startswith("| ")]
-    header = [c.strip() for c in lines[0].strip("|").split("|")]
-    rows = {}
-    for line in lines[2:]:
-        row = dict(zip(header, (c.strip() for c in line.strip("|").split("|")), strict=True))
-        if row["source"] == "quadnav":
-            rows[row["World"]] = row
-    return rows
+def _committed(world: str) -> pd.Series:
+    table = pd.read_csv(TABLE)
+    ours = table[(table["World"] == world) & (table["source"] == "quadnav")]
+    presets = ours["choices"].map(lambda c: ast.literal_eval(c).get("preset"))
+    (row,) = [r for (_, r), p in zip(ours.iterrows(), presets, strict=True) if p == "quadnav"]
+    return row
+
+
+def test_the_markdown_has_the_reports_columns_and_every_world():
+    md = (REPO_ROOT / "results" / "paper_table.md").read_text()
+    header = next(line for line in md.splitlines() if line.startswith("| World"))
+    assert header.split("|")[1:3] == [" World ", " source "]
+    for world in WORLDS:
+        assert f"| {world} | quadnav |" in md and f"| {world} | quadnav, report_like |" in md
+    assert "`preset=report_like`" in md  # the defaults beyond the report, named
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("world", ["flat", "obstacle", "fractal"])
+@pytest.mark.parametrize("world", WORLDS)
 def test_committed_table_matches_a_fresh_run(cfg_factory, tmp_path: Path, world: str):
-    committed = _rows()[world]
-    assert committed["status"] == "ok"
-    row = run(cfg_factory("experiment=paper", f"world={world}", "stop_after=steps"), tmp_path)
+    committed = _committed(world)
+    cfg = cfg_factory("experiment=paper", f"world={world}", "stop_after=steps", "cache=off")
+    row = run(cfg, tmp_path)
     assert row["status"] == "stopped", row["message"]
     assert row["hl_expansions"] == int(committed["hl_expansions"])
     assert row["step_expansions"] == int(committed["step_expansions"])

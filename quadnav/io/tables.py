@@ -401,9 +401,28 @@ def paper_layout(df: pd.DataFrame) -> pd.DataFrame:
     return _integers(out[[c for c in cols if c in out.columns]]).rename(columns=REPORT_COLUMNS)
 
 
-def paper_notes() -> str:
-    """The defaults that go beyond the report, as Markdown (written under the paper table)."""
-    lines = [
+def paper_notes(df: pd.DataFrame | None = None) -> str:
+    """Under the paper table, as Markdown: which of quadnav's rows are clean walks (the five
+    columns cannot show an environment collision or a planning failure), then the defaults
+    that go beyond the report."""
+    lines = []
+    if df is not None and not df.empty:
+        ours = paper_layout(df).assign(_row=range(len(df)))
+        ordered = order_rows(df).reset_index(drop=True)
+        verdicts = []
+        for (_, shown), (_, row) in zip(ours.iterrows(), ordered.iterrows(), strict=True):
+            if shown["source"] == "report":
+                continue
+            label = f"{shown['World']} ({shown['source']})"
+            if row.get("success") is True:
+                verdicts.append(f"- {label}: a clean walk (`success`)")
+            else:
+                detail = str(row.get("message") or "").removeprefix("not a clean walk: ")
+                verdicts.append(
+                    f"- {label}: **not** a clean walk: `{row.get('status')}` ({detail})"
+                )
+        lines += ["Each of quadnav's rows, judged (every column is in the CSV):", "", *verdicts, ""]
+    lines += [
         "quadnav's rows run every default. These go beyond the report; `preset=report_like`",
         "turns each off (its value in brackets):",
         "",
@@ -549,7 +568,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         header += _suite_header(Path(args.dirs[0]), n_runs, stamp)
     name = "terrain_suite" if args.suite else "paper_table" if args.paper else "table"
     if args.paper:
-        markdown += "\n" + paper_notes()
+        markdown += "\n" + paper_notes(df)
     if name != "table":
         csv_table.to_csv(out / f"{name}.csv", index=False)
     (out / f"{name}.md").write_text(header + markdown)

@@ -181,6 +181,7 @@ def test_paper_table_has_the_reports_columns_and_a_source(tmp_path, capsys):
     assert "| 113 | 8.200 |" in body["report"] and "| 12 |" in body["quadnav, report_like"]
     assert "status" not in lines[0] and "ok" not in body["report"]
     assert "`preset=report_like`" in md and "gait.torso_rotation=optimise" in md
+    assert "- fractal (quadnav): a clean walk (`success`)" in md  # each of our rows judged
     csv = pd.read_csv(d / "paper_table.csv")
     assert "git_commit" in csv.columns and csv["status"].isna().sum() == 3  # the report's rows
 
