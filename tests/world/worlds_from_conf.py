@@ -5,20 +5,11 @@ from __future__ import annotations
 from omegaconf import OmegaConf
 
 from quadnav.app.config import build
+from quadnav.io.tables import WORLD_ORDER
 from quadnav.paths import CONF_DIR
 from quadnav.world.world import World, WorldGenerator
 
-WORLD_NAMES = (
-    "flat",
-    "obstacle",
-    "blocks",
-    "terraces",
-    "fractal",
-    "cinder_blocks",
-    "ramp",
-    "step",
-    "mesh",
-)
+WORLD_NAMES = WORLD_ORDER  # every built-in world, in the tables' order
 
 # The gentle fractal terrain of earlier versions (+-0.1 m, median slope ~3 deg), exactly as it
 # was: for tests about something other than terrain difficulty. As world keyword arguments
