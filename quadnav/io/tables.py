@@ -407,7 +407,7 @@ def paper_notes(df: pd.DataFrame | None = None) -> str:
     that go beyond the report."""
     lines = []
     if df is not None and not df.empty:
-        ours = paper_layout(df).assign(_row=range(len(df)))
+        ours = paper_layout(df)
         ordered = order_rows(df).reset_index(drop=True)
         verdicts = []
         for (_, shown), (_, row) in zip(ours.iterrows(), ordered.iterrows(), strict=True):
