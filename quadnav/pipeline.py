@@ -227,21 +227,58 @@ def _run_stage(
             step_expansions=steps.expansions,
             n_steps=steps.n_steps,
             step_min_stability_margin_m=steps.min_stability_margin_m,
+            step_rejections=dict(steps.rejections),
         )
     elif stage == "motion":
         collision = parts.collision(state.robot, state.world)
+        replan = _Replanner(parts.steps, state) if parts.gait.closed_loop else None
         try:
             t0 = time.perf_counter()
-            motion = parts.gait.run(state.footsteps, state.maps, state.robot, collision)
+            extra = {} if replan is None else {"replan": replan}
+            motion = parts.gait.run(state.footsteps, state.maps, state.robot, collision, **extra)
             row["control_loop_s"] = time.perf_counter() - t0
         finally:
             collision.close()
         state.motion = motion
         row.update(motion_metrics(motion, state.world.goal, settings.goal_tolerance_m))
+        row["step_replans"] = int(motion.extras.get("step_replans", 0))
+        if replan is not None:
+            row["replan_search_s"] = replan.search_s
+        if "plan" in motion.extras:  # re-planned on the way: plan.pkl holds the plan walked
+            state.footsteps = motion.extras["plan"]
+            row["n_steps"] = state.footsteps.n_steps
     elif stage == "sim":
         result = parts.sim.replay(state.motion, state.world, state.robot)
         state.sim = result
         row.update({k: v for k, v in result.items() if k != "trace"})
+
+
+class _Replanner:
+    """The gait's closed-loop re-plan: the run's step planner, from a stance mid-walk, on the
+    run's maps and body path. None when there is no plan (or the planner cannot re-plan);
+    its search time is summed in ``search_s``."""
+
+    def __init__(self, planner, state: RunState) -> None:
+        self.planner, self.state, self.search_s = planner, state, 0.0
+
+    def __call__(self, stance: np.ndarray, next_leg: int, banned: frozenset):
+        s = self.state
+        t0 = time.perf_counter()
+        try:
+            return self.planner.replan(
+                s.maps,
+                s.body_path,
+                s.robot.spec,
+                s.robot.reach,
+                s.world.goal,
+                stance,
+                next_leg,
+                banned,
+            )
+        except (StageFailure, NotImplementedError):
+            return None
+        finally:
+            self.search_s += time.perf_counter() - t0
 
 
 def _cached(settings: RunSettings, stage: str, key: str | None) -> Any | None:

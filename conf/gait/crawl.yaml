@@ -36,3 +36,6 @@ cspace:                      # the configuration-space planner (used when cspace
 check_collisions: true       # check every tick with the collision backend
 com: torso                   # torso | links: the centre of mass used for the stability margin
 settle: true                 # end with a shift of the torso over the final stance
+max_replans: 10              # closed loop: a step whose motion is not clean (IK failure, collision, no stability
+                             # margin) is undone and the rest re-planned from its stance with that move banned, at
+                             # most this many times per walk (row column step_replans); 0 walks the plan open loop

@@ -53,7 +53,13 @@ class Gait(ABC):
     CollisionChecker; returns a Motion. Infeasible ticks are flagged in the Motion
     (``ik_ok`` False, collision flags), never raised; the constructor raises
     ``ConfigError`` for bad parameters.
+
+    A gait with ``closed_loop`` True takes ``replan=`` too: a callable ``(stance indices
+    (4,), next leg, banned moves) -> FootstepPlan | None`` that re-plans the rest of the
+    walk from a stance (``StepPlanner.replan``); the pipeline passes it.
     """
+
+    closed_loop: bool = False
 
     @abstractmethod
     def run(

@@ -28,6 +28,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+from collections.abc import Callable
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -51,7 +52,7 @@ from quadnav.gait.torso_rotation import TorsoPose, TorsoRotation
 from quadnav.maps.terrain import TerrainMaps
 from quadnav.planning.steps.base import FootstepPlan
 from quadnav.robot.reach_model import reach_band
-from quadnav.validate import one_of
+from quadnav.validate import integer, one_of
 
 SWING_HEIGHTS = ("apex", "per_distance")
 CSPACE_CHOICES = ("ompl", "none")
@@ -79,9 +80,17 @@ POSE_NUDGES = tuple(
         ((0, 0, 0), (0, 0, -0.1)),
     )
 )  # metres: a body point keeps clear of the terrain within this of it
+# the closed loop re-plans from at most this many steps back (a cycle: the foot in the way
+# was put down within the last four steps)
+MAX_BACKTRACK = 4
 PLANT_RADIUS = 0.01  # metres: a swing foot this close (horizontally) to a foothold is over it
 GROUND_RING = 12  # directions of the ring of points a foot's nearby terrain is sampled on
 COM_CHOICES = ("torso", "links")
+
+
+# the closed loop's re-plan: (stance's foothold indices (4,), next leg, banned moves) ->
+# a plan from that stance, or None when there is none
+Replan = Callable[[np.ndarray, int, frozenset], FootstepPlan | None]
 
 
 @dataclass
@@ -127,6 +136,24 @@ class Track:
     step: list = field(default_factory=list)
     phase: list = field(default_factory=list)
 
+    def clean_since(self, mark: int) -> bool:
+        """No IK failure, collision or lost stability in the segments from ``mark`` on."""
+        return all(
+            ok.all() and not (s | e).any() and (m > 0).all()
+            for ok, s, e, m in zip(
+                self.ik_ok[mark:],
+                self.self_col[mark:],
+                self.env_col[mark:],
+                self.margin[mark:],
+                strict=True,
+            )
+        )
+
+    def truncate(self, mark: int) -> None:
+        """Forget the segments from ``mark`` on (a step undone by the closed loop)."""
+        for f in dataclasses.fields(self):
+            del getattr(self, f.name)[mark:]
+
 
 class CrawlGait(Gait):
     """The crawl gait; parameters default to the report's (see conf/gait/crawl.yaml)."""
@@ -160,6 +187,7 @@ class CrawlGait(Gait):
         check_collisions: bool = True,
         com: str = "torso",
         settle: bool = True,
+        max_replans: int = 10,
     ) -> None:
         positive = {
             "rate_hz": rate_hz,
@@ -235,6 +263,9 @@ class CrawlGait(Gait):
         self.check_collisions = bool(check_collisions)
         self.com = com
         self.settle = bool(settle)
+        self.max_replans = integer(max_replans, "gait.max_replans", ge=0)
+        # run() takes the step planner's re-plan (the pipeline passes it when this is set)
+        self.closed_loop = self.max_replans > 0
 
     # ---- terrain queries ------------------------------------------------------------------
     def _ground(self, maps: TerrainMaps, xy: np.ndarray, fallback: float) -> np.ndarray:
@@ -454,12 +485,25 @@ class CrawlGait(Gait):
         return out
 
     def run(
-        self, plan: FootstepPlan, maps: TerrainMaps, robot, collision: CollisionChecker
+        self,
+        plan: FootstepPlan,
+        maps: TerrainMaps,
+        robot,
+        collision: CollisionChecker,
+        replan: Replan | None = None,
     ) -> Motion:
         """Shift, then swing, per step of ``plan``; returns the checked Motion.
 
         Infeasible ticks are counted (``ik_ok`` False, collision flags) and empty support
         regions flagged, never raised.
+
+        Closed loop (``replan``, the step planner's, and ``max_replans`` > 0): each step's
+        motion (its shift and its swing) is checked before the walk goes on. When it is not
+        clean (an IK failure, a collision or no stability margin on any tick) the step is
+        undone and the rest of the walk re-planned from the stance it started from, with
+        that move, and every move banned before from there, banned. At most ``max_replans``
+        times per walk; a step no re-plan can replace is walked as planned (and counted).
+        ``Motion.extras``: ``step_replans`` and, after any, the ``plan`` walked.
         """
         spec = robot.spec
         apex = self.step_height if self.step_height is not None else float(spec.step_height)
@@ -484,10 +528,15 @@ class CrawlGait(Gait):
         else:
             flags.append(f"start: no IK solution for the initial stance ({first.residual:.3f} m)")
 
-        for point in points[1:]:
+        replans, banned = 0, set()
+        history: list[_Undo] = []  # how to undo each step walked, the last one last
+        i = 1
+        while i < len(points):
+            point = points[i]
             k, leg = point.step, point.leg
             last = plan.stances[-1] if plan.n_steps else feet
             before = plan.before(k) if leg else last
+            undo = _Undo(i, k, len(track.torso), len(flags), len(cspace_log), dict(state), quats)
             if point.target is not None and point.target.empty:
                 flags.append(f"step {k}: empty support region (leg {leg}); fallback target used")
             if self.check_collisions and self.torso_height == "reach":  # terrain: the report's
@@ -496,6 +545,7 @@ class CrawlGait(Gait):
             shift = self._shift(state["torso"], point.centre, point.rpy, before, quats, k, maps)
             self._execute(shift, robot, collision, spec, state, track, cspace_log)
             if not leg:  # the final settle
+                i += 1
                 continue
             after = plan.stances[k]
             land = self._foot_quat(maps, after[leg - 1], float(point.rpy[2]), uprights[leg - 1])
@@ -503,8 +553,53 @@ class CrawlGait(Gait):
                 state["torso"], before, after, leg, quats, land, k, maps, apex, spec.foot_radius
             )
             self._execute(swing, robot, collision, spec, state, track, cspace_log)
+            history.append(undo)
+            if (
+                replan is not None
+                and replans < self.max_replans
+                and np.all(plan.indices >= 0)  # (a hand-made plan has no foothold indices)
+                and not track.clean_since(undo.mark)
+            ):
+                # re-plan from this step's stance; when there is no plan from there (a foot
+                # an earlier step put down is the trouble), from the step before, and so on
+                replanned = False
+                for back in range(min(MAX_BACKTRACK, len(history))):
+                    if replans >= self.max_replans:
+                        break
+                    replans += 1
+                    at = history[-1 - back]
+                    stand, moved = plan.indices[at.k], int(plan.legs[at.k])
+                    banned.add((*map(int, stand), moved, int(plan.indices[at.k + 1][moved - 1])))
+                    new = replan(np.asarray(stand), moved, frozenset(banned))
+                    if new is None:
+                        continue
+                    track.truncate(at.mark)
+                    del (
+                        flags[at.n_flags :],
+                        cspace_log[at.n_log :],
+                        history[len(history) - 1 - back :],
+                    )
+                    state.clear()
+                    state.update(at.state)
+                    quats = at.quats
+                    flags.append(
+                        f"step {k}: limb {leg}'s move was not clean; re-planned from step {at.k}"
+                    )
+                    new = self.rested(new, maps, float(spec.foot_radius))
+                    plan = _splice(plan, at.k, new)
+                    ahead = self.waypoints(new, maps, robot)[1:]  # [0]: where the torso is
+                    points = points[: at.i] + [
+                        dataclasses.replace(p, step=p.step + at.k) for p in ahead
+                    ]
+                    i, replanned = at.i, True
+                    break
+                else:
+                    flags.append(f"step {k}: limb {leg}'s move was not clean; no re-plan found")
+                if replanned:  # walk on from where the new plan starts
+                    continue
             quats = quats.copy()
             quats[leg - 1] = land
+            i += 1
         if not track.torso:  # an empty plan without settle: one tick standing still
             hold = self._shift(torso, init.centre, init.rpy, feet, quats, 0, maps)
             self._execute(hold, robot, collision, spec, state, track, cspace_log)
@@ -512,6 +607,9 @@ class CrawlGait(Gait):
         # the reach model's least limb slack at each waypoint (start, steps, settle): where
         # it is small, the IK had little room
         motion.extras["waypoint_reach_slack_m"] = np.array([p.slack for p in points])
+        motion.extras["step_replans"] = replans
+        if replans:
+            motion.extras["plan"] = plan
         return motion
 
     def _clear_pose(self, point, before, after, quats, robot, collision, state) -> Waypoint:
@@ -933,3 +1031,31 @@ def _not_better(new: tuple, old: tuple) -> bool:
 
 def _rpy(torso: np.ndarray) -> np.ndarray:
     return Rotation.from_quat(torso[3:]).as_euler("xyz")
+
+
+@dataclass(frozen=True)
+class _Undo:
+    """What the closed loop needs to undo a step: where it was in the waypoints and the
+    plan, how long the track, flags and C-space log were, the loop state and foot turns."""
+
+    i: int
+    k: int
+    mark: int
+    n_flags: int
+    n_log: int
+    state: dict
+    quats: np.ndarray
+
+
+def _splice(plan: FootstepPlan, k: int, new: FootstepPlan) -> FootstepPlan:
+    """``plan``'s first ``k`` steps, then ``new`` (which starts from the stance before step k)."""
+    return dataclasses.replace(
+        plan,
+        legs=np.concatenate([plan.legs[:k], new.legs]),
+        stances=np.concatenate([plan.stances[:k], new.stances]),
+        indices=np.concatenate([plan.indices[:k], new.indices]),
+        cost=float("nan"),  # two searches' costs do not add up to one plan's
+        expansions=plan.expansions + new.expansions,
+        search_s=plan.search_s + new.search_s,
+        min_stability_margin_m=min(plan.min_stability_margin_m, new.min_stability_margin_m),
+    )

@@ -13,6 +13,9 @@ up to r solves. Then:
 - ``pair_distance[i, j]``: min and max horizontal distance between any reachable sample
   of foot i and of foot j at nominal height (the min never below two foot radii).
 
+``underside`` (``limb_underside.py``): each limb's lowest points in stance, for the step
+planner's limb clearance.
+
 The result is cached in memory and on disk (``reach_cache_dir``, keyed by a hash of the
 spec and URDF text and ``VERSION``), so a sweep samples each robot once.
 """
@@ -27,6 +30,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 from scipy.spatial.distance import cdist
 
+from quadnav.robot.limb_underside import limb_underside
 from quadnav.robot.spec import Reach
 
 if TYPE_CHECKING:
@@ -67,6 +71,8 @@ def compute_reach(model: RobotModel) -> Reach:
                 tmp.replace(path)
             except OSError as exc:  # a read-only home must not stop a run
                 log.warning("could not cache reach in %s: %s", path, exc)
+    # not on disk: a tenth of a second to sample, and new code reads it as it samples it
+    reach = replace(reach, underside=limb_underside(model))
     _MEMORY[key] = reach
     return reach
 

@@ -9,8 +9,12 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
+
+if TYPE_CHECKING:
+    from quadnav.robot.limb_underside import LimbUnderside
 
 LIMB_NAMES = {1: "front_left", 2: "front_right", 3: "back_right", 4: "back_left"}
 
@@ -108,3 +112,6 @@ class Reach:
     foot_radius: np.ndarray  # (4,)
     range_radius: np.ndarray  # (4,)
     extras: dict = field(default_factory=dict)
+    # the limbs' lowest points in stance (robot/limb_underside.py): what the step planner's
+    # limb clearance checks footholds against; None (a hand-made Reach) skips that check
+    underside: LimbUnderside | None = None

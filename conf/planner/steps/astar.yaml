@@ -36,6 +36,9 @@ shift_3d: true           # 3-D reach in that check: each range circle shrunk by 
                          # false = circles at nominal height on flat ground (a foot 0.25 m below the others still fits)
 shift_max_tilt_rad: 0.35 # the torso tilts this far towards the plane of its feet (radians, [0, pi/2)): the rest of the
                          # plane's tilt counts as vertical offset; keep it equal to gait.rotation.max_tilt_rad
+limb_clearance_m: 0.02   # a foothold is kept only when the limb standing there (shin, knee, ankle: the robot's
+                         # limb underside, robot/limb_underside.py) clears the terrain around it by this much
+                         # (metres); a shin leans out over a block beside its foot. null turns the check off
 max_start_snap_m: 0.2    # the start's base-state feet must have a foothold this close (metres)
 max_expansions: 20000    # expansion budget; then status no_step_plan
 max_time_s: 5.0          # wall-clock budget of one plan (seconds); then status no_step_plan

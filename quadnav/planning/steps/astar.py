@@ -75,6 +75,7 @@ from quadnav.errors import ConfigError, StageFailure
 from quadnav.maps.terrain import TerrainMaps
 from quadnav.planning.body.base import BodyPath
 from quadnav.planning.steps.base import FootstepPlan, StepPlanner
+from quadnav.planning.steps.limb_clearance import LimbClearance
 from quadnav.planning.steps.path_track import PathTrack
 from quadnav.planning.steps.stability import centroid_margin_moved, support_margin
 from quadnav.planning.steps.torso_estimate import (
@@ -115,12 +116,17 @@ class AStarStepPlannerConfig:
     shift_reach_margin_m: float = 0.03
     shift_3d: bool = True
     shift_max_tilt_rad: float = 0.35
+    limb_clearance_m: float | None = 0.02
     max_start_snap_m: float = 0.2
     max_expansions: int = 20000
     max_time_s: float = 5.0
 
 
 STABILITY_POINTS = ("support_centroid", "torso")
+# why a candidate foothold was turned down: beyond max_height_diff_m of the terrain under the
+# desired foothold; State-Is-Kinematically-Valid; no torso shift serves it; the limb standing
+# there would touch the terrain; a move the closed loop banned
+REJECTIONS = ("height", "kinematics", "torso_shift", "limb_clearance", "banned")
 HEURISTICS = ("path", "report")
 
 
@@ -221,6 +227,9 @@ class AStarStepPlanner(StepPlanner):
         if c.stability_target_m is not None:
             t = c.stability_target_m
             need("stability_target_m", number(t) and t >= 0, "must be >= 0 (metres) or null")
+        if c.limb_clearance_m is not None:
+            v = c.limb_clearance_m
+            need("limb_clearance_m", number(v) and v >= 0, "must be >= 0 (metres) or null (off)")
         if c.successor_radius is not None:
             r = c.successor_radius
             need(
@@ -246,6 +255,35 @@ class AStarStepPlanner(StepPlanner):
         ``step_search_s`` and ``step_expansions`` when the start cannot be stood on, the
         search space runs out or a budget is spent.
         """
+        return self._plan(maps, body_path, robot, reach, goal, start=start)
+
+    def replan(
+        self,
+        maps: TerrainMaps,
+        body_path: BodyPath,
+        robot: RobotSpec,
+        reach: Reach,
+        goal: Pose2,
+        stance: np.ndarray,
+        next_leg: int,
+        banned: frozenset = frozenset(),
+    ) -> FootstepPlan:
+        """The same search from a stance mid-walk (``StepPlanner.replan``)."""
+        return self._plan(
+            maps, body_path, robot, reach, goal, stance=(stance, next_leg), banned=banned
+        )
+
+    def _plan(
+        self,
+        maps: TerrainMaps,
+        body_path: BodyPath,
+        robot: RobotSpec,
+        reach: Reach,
+        goal: Pose2,
+        start: Pose2 | None = None,
+        stance: tuple[np.ndarray, int] | None = None,
+        banned: frozenset = frozenset(),
+    ) -> FootstepPlan:
         t0 = time.perf_counter()
         c = self.cfg
         scatter = maps.scatter
@@ -255,13 +293,28 @@ class AStarStepPlanner(StepPlanner):
                 f"robot.step_order={list(order)}: must be a permutation of 1, 2, 3, 4"
             )
 
+        # how far along the body path the search got, and where: where a failed search
+        # stalled is the first thing to look at
+        furthest = [-1.0, math.nan, math.nan, 0]
+        # candidate footholds turned down, by the rule that turned them down
+        rejected = dict.fromkeys(REJECTIONS, 0)
+
         def fail(msg: str, expansions: int = 0) -> StageFailure:
-            return StageFailure(
-                "no_step_plan",
-                msg,
-                step_search_s=time.perf_counter() - t0,
-                step_expansions=expansions,
-            )
+            metrics = {
+                "step_search_s": time.perf_counter() - t0,
+                "step_expansions": expansions,
+                "step_rejections": dict(rejected),
+            }
+            if furthest[0] >= 0:
+                s_, x_, y_, far = furthest
+                msg += (
+                    f" (it got {s_:.2f} m along the body path's {track.length:.2f} m, "
+                    f"torso at ({x_:.2f}, {y_:.2f}))"
+                )
+                metrics["step_progress_m"] = s_
+                # the stance it stalled at, and whose turn it was there (for a look at why)
+                metrics["step_stall"] = (scatter.xyz[list(keys[far][:4])], keys[far][4])
+            return StageFailure("no_step_plan", msg, **metrics)
 
         if len(scatter) == 0:
             raise fail("the scatter list is empty: no foothold is cheap enough to stand on")
@@ -288,6 +341,11 @@ class AStarStepPlanner(StepPlanner):
             else [float(r) for r in reach.foot_radius]
         )
         track = PathTrack(body_path.poses)
+        clearance = (
+            LimbClearance(maps.height, reach.underside, c.limb_clearance_m)
+            if c.limb_clearance_m is not None and reach.underside is not None
+            else None
+        )
         xy, z, cost_c = scatter.xy, scatter.points[:, 2], scatter.cost
         tree = scatter.tree
         gx, gy, gyaw = (float(v) for v in goal)
@@ -325,22 +383,28 @@ class AStarStepPlanner(StepPlanner):
                 c.h_wx * (tx - gx) ** 2 + c.h_wy * (ty - gy) ** 2 + c.h_wyaw * dyaw**2
             )
 
-        # initial footholds: the scatter points nearest the base-state feet at the start pose
-        start_feet = base_state_feet(base, np.asarray(start, dtype=np.float64))
-        dist, idx0 = scatter.nearest(start_feet)
-        if np.any(dist > c.max_start_snap_m):
-            bad = int(np.argmax(dist)) + 1
-            raise fail(
-                f"no foothold within max_start_snap_m={c.max_start_snap_m} m of limb {bad}'s "
-                f"start position {np.round(start_feet[bad - 1], 3).tolist()} "
-                f"(nearest {dist[bad - 1]:.3f} m)"
-            )
+        if stance is None:
+            # initial footholds: the scatter points nearest the base-state feet at the start
+            start_feet = base_state_feet(base, np.asarray(start, dtype=np.float64))
+            dist, idx0 = scatter.nearest(start_feet)
+            if np.any(dist > c.max_start_snap_m):
+                bad = int(np.argmax(dist)) + 1
+                raise fail(
+                    f"no foothold within max_start_snap_m={c.max_start_snap_m} m of limb {bad}'s "
+                    f"start position {np.round(start_feet[bad - 1], 3).tolist()} "
+                    f"(nearest {dist[bad - 1]:.3f} m)"
+                )
+            first_leg = order[0]
+        else:  # a re-plan mid-walk: the feet stand where they stand, the turn is whose it is
+            idx0, first_leg = np.asarray(stance[0], dtype=np.int64), int(stance[1])
+        # moves the walk found unclean: (stance indices..., leg, landing index)
+        banned_keys = {tuple(b[:5]) for b in banned}
         pos_of = {leg: m for m, leg in enumerate(order)}
         # sign with which each foot enters v = (FL - BL) + (FR - BR) (the torso yaw's vector)
         yaw_sign = (1.0, 1.0, -1.0, -1.0)
 
         # search nodes live in parallel lists; the heap holds (f, h, node id)
-        keys: list[tuple[int, ...]] = [(*map(int, idx0), order[0])]
+        keys: list[tuple[int, ...]] = [(*map(int, idx0), first_leg)]
         parent: list[int] = [-1]
         g_of: list[float] = [0.0]
         best_g: dict[tuple[int, ...], float] = {keys[0]: 0.0}
@@ -376,7 +440,9 @@ class AStarStepPlanner(StepPlanner):
             tx = 0.25 * sx + cy_ * bcx - sy_ * bcy
             ty = 0.25 * sy + sy_ * bcx + cy_ * bcy
             if (not c.full_cycle_goal or m == 0) and goal_err(tx, ty, tyaw) < c.goal_threshold:
-                return self._result(nid, keys, parent, g_of, xy, scatter.xyz, expansions, t0, base)
+                return self._result(
+                    nid, keys, parent, g_of, xy, scatter.xyz, expansions, t0, base, rejected
+                )
             if expansions >= c.max_expansions:
                 raise fail(
                     f"step search spent max_expansions={c.max_expansions} "
@@ -393,6 +459,8 @@ class AStarStepPlanner(StepPlanner):
             # desired foothold (Algorithm 6): base-state foot with the torso shifted along the path
             shift = dl * (1.0 - m / 4.0) if c.phase_correction else dl
             s_t = track.project((tx, ty))
+            if s_t > furthest[0]:
+                furthest[:] = [s_t, tx, ty, nid]
             px, py, pyaw = track.pose_at(s_t + shift)
             bx, by = base_l[li]
             cs, sn = math.cos(pyaw), math.sin(pyaw)
@@ -405,12 +473,16 @@ class AStarStepPlanner(StepPlanner):
             zd = _height_at(maps.height, dx, dy)
             if not math.isfinite(zd):
                 zd = float(z[feet_idx[li]])
+            n0 = len(cand)
             cand = cand[np.abs(z[cand] - zd) <= c.max_height_diff_m]
+            rejected["height"] += n0 - len(cand)
             if len(cand) == 0:
                 continue
             cxy = xy[cand]
             ok = move_is_valid(feet, leg, cxy, pair)
-            if not ok.any():  # (array methods, not np.any: the inner loop pays for every wrapper)
+            n_ok = int(ok.sum())
+            rejected["kinematics"] += len(cand) - n_ok
+            if not n_ok:
                 continue
             cand, cxy = cand[ok], cxy[ok]
             # the estimated torso yaw after the move, from the sums above (one foot changed)
@@ -437,11 +509,24 @@ class AStarStepPlanner(StepPlanner):
                     c.shift_max_tilt_rad,
                 )
                 if math.isinf(c.w_shift):
-                    if not ok.any():
+                    n_ok = int(ok.sum())
+                    rejected["torso_shift"] += len(cand) - n_ok
+                    if not n_ok:
                         continue
-                    cand, cxy, nyaw = cand[ok], cxy[ok], nyaw[ok]
+                    cand, cxy, nyaw, kyaw = cand[ok], cxy[ok], nyaw[ok], kyaw[ok]
                 else:
                     shift_penalty = np.where(ok, 0.0, c.w_shift)
+            if clearance is not None:
+                # the limb standing there must clear the faces around it (its shin leans out)
+                ok = clearance.ok(li, xyz[cand], kyaw if c.w_shift > 0 else nyaw)
+                n_ok = int(ok.sum())
+                if n_ok < len(cand):
+                    rejected["limb_clearance"] += len(cand) - n_ok
+                    if not n_ok:
+                        continue
+                    cand, cxy, nyaw = cand[ok], cxy[ok], nyaw[ok]
+                    if shift_penalty is not None:
+                        shift_penalty = shift_penalty[ok]
             next_leg = order[(m + 1) % 4]
             # the parabola's X, Y are along and across the desired torso heading (the report's world
             # X, Y for a robot heading along +x): a sideways dodge can be cheaper than an overshoot
@@ -469,9 +554,13 @@ class AStarStepPlanner(StepPlanner):
             f_new = g_new + h_new
             base_key = list(key)
             base_key[4] = next_leg
+            skip = banned_keys and key in banned_keys
             for ci, gi, hi, fi in zip(
                 cand.tolist(), g_new.tolist(), h_new.tolist(), f_new.tolist(), strict=True
             ):
+                if skip and (*key, ci) in banned:
+                    rejected["banned"] += 1
+                    continue
                 base_key[li] = ci
                 k2 = tuple(base_key)
                 if k2 in closed or gi >= best_g.get(k2, math.inf):
@@ -538,7 +627,9 @@ class AStarStepPlanner(StepPlanner):
         return self.cfg.w_c * median_c + (self.cfg.w_x + self.cfg.w_y) * g2
 
     # ---- result -----------------------------------------------------------------------------
-    def _result(self, nid, keys, parent, g_of, xy, xyz, expansions, t0, base) -> FootstepPlan:
+    def _result(
+        self, nid, keys, parent, g_of, xy, xyz, expansions, t0, base, rejected
+    ) -> FootstepPlan:
         total_cost = g_of[nid]
         chain = []
         while nid >= 0:
@@ -564,6 +655,7 @@ class AStarStepPlanner(StepPlanner):
             expansions=expansions,
             search_s=time.perf_counter() - t0,
             min_stability_margin_m=float(np.min(margin)),
+            rejections=dict(rejected),
         )
 
 

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from abc import ABC, abstractmethod
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -31,6 +31,8 @@ class FootstepPlan:
     expansions: int
     search_s: float
     min_stability_margin_m: float = float("nan")
+    # candidate footholds the search turned down, per rule (the planner's own names)
+    rejections: dict = field(default_factory=dict)
 
     @property
     def n_steps(self) -> int:
@@ -66,3 +68,24 @@ class StepPlanner(ABC):
         start: Pose2,
         goal: Pose2,
     ) -> FootstepPlan: ...
+
+    def replan(
+        self,
+        maps: TerrainMaps,
+        body_path: BodyPath,
+        robot: RobotSpec,
+        reach: Reach,
+        goal: Pose2,
+        stance: np.ndarray,
+        next_leg: int,
+        banned: frozenset = frozenset(),
+    ) -> FootstepPlan:
+        """A plan from a stance mid-walk, for the gait's closed loop.
+
+        ``stance (4,)``: the scatter-list indices the feet stand on; ``next_leg``: the limb
+        whose turn it is; ``banned``: moves not to make, each ``(i, j, k, l, leg, landing)``
+        (the stance's indices, the moving limb and the landing's index). Raises
+        ``StageFailure`` like ``plan``. A planner without it raises NotImplementedError,
+        and the gait then walks its plan open loop.
+        """
+        raise NotImplementedError(f"{type(self).__name__} cannot re-plan mid-walk")
