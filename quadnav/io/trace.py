@@ -14,16 +14,18 @@ config as text, and writes whatever exists:
   locked to those frames), ``/sim/contacts`` and ``/sim/metrics`` (torso error vs plan,
   per-foot contact and force).
 
-Stamps are motion time from a fixed base (0 + t), never wall time, so the same run gives
-the same file. The composed config is attached. The file is written to a temporary name
-and renamed when finished, in a ``finally``, so a trace is always a complete, readable
-MCAP file, whatever failed while it was written. Topic names and frames are in
-``quadnav.io.trace_topics``.
+The Foxglove topics are protobuf, built from the Foxglove SDK's own message classes
+(``foxglove.messages``) and written by its MCAP writer (``foxglove.open_mcap``) with the
+schemas it ships; quadnav's own ``/metrics`` and ``/sim/metrics`` are JSON with the JSON
+Schemas in ``quadnav.io.trace_topics``. Stamps are motion time from a fixed base (0 + t),
+never wall time, and the writer is single-threaded, so the same run gives the same bytes.
+The composed config is attached. The file is written to a temporary name and renamed when
+finished, in a ``finally``, so a trace is always a complete, readable MCAP file, whatever
+failed while it was written. Topic names and frames are in ``quadnav.io.trace_topics``.
 """
 
 from __future__ import annotations
 
-import base64
 import gc
 import logging
 import os
@@ -32,13 +34,41 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
+import foxglove
 import numpy as np
 import orjson
-from mcap.writer import Writer
+from foxglove import channels
+from foxglove.mcap import MCAPWriteOptions
+from foxglove.messages import (
+    ArrowPrimitive,
+    Color,
+    CubePrimitive,
+    CylinderPrimitive,
+    Duration,
+    FrameTransform,
+    FrameTransforms,
+    Grid,
+    JointState,
+    JointStates,
+    KeyValuePair,
+    LinePrimitive,
+    LinePrimitiveLineType,
+    ModelPrimitive,
+    PackedElementField,
+    PackedElementFieldNumericType,
+    Point3,
+    Pose,
+    Quaternion,
+    SceneEntity,
+    SceneUpdate,
+    SpherePrimitive,
+    Timestamp,
+    Vector2,
+    Vector3,
+)
 from scipy.spatial.transform import Rotation
 
 from quadnav.io import trace_topics as T
-from quadnav.io.foxglove_schemas import schema_bytes
 from quadnav.io.trace_options import TraceOptions
 
 log = logging.getLogger(__name__)
@@ -48,11 +78,17 @@ NS = 1_000_000_000
 IDENTITY_Q = (0.0, 0.0, 0.0, 1.0)
 
 
-# ---- small message builders ---------------------------------------------------------------------
+# ---- small message builders (foxglove.messages objects are immutable: constants are shared) ----
 
 
-def stamp(t: float) -> dict[str, int]:
+def stamp(t: float) -> Timestamp:
     """Foxglove time of motion time ``t`` (seconds from the trace's fixed base 0)."""
+    ns = to_ns(t)
+    return Timestamp(ns // NS, ns % NS)
+
+
+def json_stamp(t: float) -> dict[str, int]:
+    """``stamp(t)`` in a JSON message (quadnav's own topics): ``{"sec": ..., "nsec": ...}``."""
     ns = to_ns(t)
     return {"sec": ns // NS, "nsec": ns % NS}
 
@@ -61,34 +97,56 @@ def to_ns(t: float) -> int:
     return max(int(round(float(t) * NS)), 0)
 
 
-def vec3(p) -> dict[str, float]:
-    return {"x": float(p[0]), "y": float(p[1]), "z": float(p[2])}
+def vec3(p) -> Vector3:
+    return Vector3(x=float(p[0]), y=float(p[1]), z=float(p[2]))
 
 
-def quat(q) -> dict[str, float]:
-    return {"x": float(q[0]), "y": float(q[1]), "z": float(q[2]), "w": float(q[3])}
+def point3(p) -> Point3:
+    return Point3(x=float(p[0]), y=float(p[1]), z=float(p[2]))
 
 
-def rgba(c) -> dict[str, float]:
-    return {"r": float(c[0]), "g": float(c[1]), "b": float(c[2]), "a": float(c[3])}
+def quat(q) -> Quaternion:
+    return Quaternion(x=float(q[0]), y=float(q[1]), z=float(q[2]), w=float(q[3]))
 
 
-def pose(p, q=IDENTITY_Q) -> dict[str, Any]:
-    return {"position": vec3(p), "orientation": quat(q)}
+def rgba(c) -> Color:
+    return Color(r=float(c[0]), g=float(c[1]), b=float(c[2]), a=float(c[3]))
+
+
+IDENTITY = quat(IDENTITY_Q)
+
+
+def pose(p, q=None) -> Pose:
+    return Pose(position=vec3(p), orientation=IDENTITY if q is None else quat(q))
+
+
+FOREVER = Duration(0, 0)  # an entity's lifetime 0: it stays until replaced
+ORIGIN = pose((0.0, 0.0, 0.0))
+UNIT_SCALE = vec3((1.0, 1.0, 1.0))
 
 
 def entity(
-    eid: str, t: float = 0.0, frame: str = T.WORLD_FRAME, frame_locked: bool = False, **prims
-) -> dict:
-    return {
-        "timestamp": stamp(t),
-        "frame_id": frame,
-        "id": eid,
-        "lifetime": {"sec": 0, "nsec": 0},  # 0: stays until replaced
-        "frame_locked": frame_locked,
-        "metadata": prims.pop("metadata", []),
+    eid: str,
+    t: float = 0.0,
+    frame: str = T.WORLD_FRAME,
+    frame_locked: bool = False,
+    metadata: tuple[tuple[str, str], ...] = (),
+    **prims,
+) -> SceneEntity:
+    """A ``foxglove.SceneEntity``; ``prims``: its primitive lists (``cubes=[...]`` ...)."""
+    return SceneEntity(
+        timestamp=stamp(t),
+        frame_id=frame,
+        id=eid,
+        lifetime=FOREVER,
+        frame_locked=frame_locked,
+        metadata=[KeyValuePair(key=k, value=v) for k, v in metadata],
         **prims,
-    }
+    )
+
+
+def scene(entities: list[SceneEntity]) -> SceneUpdate:
+    return SceneUpdate(entities=entities)
 
 
 def yaw_quat(yaw: float) -> tuple[float, float, float, float]:
@@ -104,7 +162,7 @@ def relative_poses(parent: np.ndarray, children: np.ndarray) -> np.ndarray:
     return np.hstack([pos, rot])
 
 
-def grid_message(grid, field: str, t: float = 0.0) -> dict[str, Any]:
+def grid_message(grid, field: str, t: float = 0.0) -> Grid:
     """A ``foxglove.Grid`` of a 2-D GridMap as one FLOAT32 field (NaN where unknown)."""
     data = np.asarray(grid.data, dtype=np.float32)
     if data.ndim != 2:
@@ -112,63 +170,92 @@ def grid_message(grid, field: str, t: float = 0.0) -> dict[str, Any]:
     data = np.where(np.isfinite(data), data, np.float32(np.nan)).astype("<f4")
     ny, nx = data.shape
     half = 0.5 * grid.resolution  # GridMap's origin is a cell centre; Foxglove's pose is the corner
-    return {
-        "timestamp": stamp(t),
-        "frame_id": T.WORLD_FRAME,
-        "pose": pose((grid.origin[0] - half, grid.origin[1] - half, 0.0)),
-        "column_count": nx,
-        "cell_size": {"x": grid.resolution, "y": grid.resolution},
-        "row_stride": 4 * nx,
-        "cell_stride": 4,
-        "fields": [{"name": field, "offset": 0, "type": 7}],  # 7 = FLOAT32
-        "data": base64.b64encode(data.tobytes()).decode(),
-    }
+    res = float(grid.resolution)
+    return Grid(
+        timestamp=stamp(t),
+        frame_id=T.WORLD_FRAME,
+        pose=pose((grid.origin[0] - half, grid.origin[1] - half, 0.0)),
+        column_count=nx,
+        cell_size=Vector2(x=res, y=res),
+        row_stride=4 * nx,
+        cell_stride=4,
+        fields=[
+            PackedElementField(name=field, offset=0, type=PackedElementFieldNumericType.Float32)
+        ],
+        data=data.tobytes(),
+    )
 
 
 # ---- the writer ---------------------------------------------------------------------------------
 
 
+# zstd level 1: a protobuf trace is 1.5 % larger than at the default level 3, and written in
+# ~20 % less time (benchmarks/bench_trace.py)
+_ZSTD_LEVEL = 1
+
+
+def _foxglove_channel(schema_name: str):
+    """The SDK's channel class of a Foxglove schema (``foxglove.Grid`` -> ``GridChannel``)."""
+    return getattr(channels, schema_name.removeprefix("foxglove.") + "Channel")
+
+
 class TraceWriter:
-    """Registers each topic on first use, so a partial run has channels only for what it made."""
+    """Registers each topic on first use, so a partial run has channels only for what it made.
+
+    A Foxglove topic is a channel of the SDK's (its protobuf schema, the file descriptor set
+    the SDK ships); quadnav's own topics are JSON channels with their JSON Schema. The
+    channels live in a context of their own, so nothing else logged in the process (the
+    SDK's global context) reaches the file. zstd runs in this thread: no worker threads, and
+    the same bytes for the same messages wherever it runs.
+    """
 
     def __init__(self, stream) -> None:
-        self._writer = Writer(stream)
-        self._writer.start(profile=T.PROFILE, library="quadnav")
-        self._schemas: dict[str, int] = {}
-        self._channels: dict[str, int] = {}
-        self._seq: dict[str, int] = {}
+        self._context = foxglove.Context()
+        options = MCAPWriteOptions(
+            profile=T.PROFILE, compression_level=_ZSTD_LEVEL, compression_threads=0
+        )
+        self._writer = foxglove.open_mcap(stream, context=self._context, writer_options=options)
+        self._channels: dict[str, Any] = {}
         self.counts: dict[str, int] = {}
 
-    def _channel(self, topic: str, schema_name: str) -> int:
-        if topic not in self._channels:
-            if schema_name not in self._schemas:
-                data = T.own_schema_bytes(schema_name) or schema_bytes(schema_name)
-                self._schemas[schema_name] = self._writer.register_schema(
-                    schema_name, "jsonschema", data
+    def _channel(self, topic: str, schema_name: str):
+        channel = self._channels.get(topic)
+        if channel is None:
+            own = T.own_schema_bytes(schema_name)
+            if own is None:
+                channel = _foxglove_channel(schema_name)(topic, context=self._context)
+            else:
+                schema = foxglove.Schema(name=schema_name, encoding="jsonschema", data=own)
+                channel = foxglove.Channel(
+                    topic, schema=schema, message_encoding="json", context=self._context
                 )
-            self._channels[topic] = self._writer.register_channel(
-                topic, "json", self._schemas[schema_name]
-            )
-        return self._channels[topic]
+            self._channels[topic] = channel
+        return channel
 
-    def write(self, topic: tuple[str, str], t: float, message: dict[str, Any]) -> None:
+    def write(self, topic: tuple[str, str], t: float, message) -> None:
+        """Log ``message`` (a ``foxglove.messages`` object, or a dict for quadnav's own JSON
+        topics) on ``topic`` at motion time ``t``."""
+        self.write_ns(topic, to_ns(t), message)
+
+    def write_ns(self, topic: tuple[str, str], ns: int, message) -> None:
+        """``write`` at ``ns`` nanoseconds of motion time."""
         name, schema = topic
-        channel = self._channel(name, schema)
-        seq = self._seq.get(name, 0)
-        ns = to_ns(t)
-        # orjson: ~15x faster than json.dumps here, and /tf alone is ~1 M transforms a run
-        self._writer.add_message(channel, ns, orjson.dumps(message, option=_NUMPY), ns, seq)
-        self._seq[name] = seq + 1
+        channel = self._channels.get(name) or self._channel(name, schema)
+        if isinstance(message, dict):  # orjson: numpy scalars and arrays serialise as numbers
+            message = orjson.dumps(message, option=_NUMPY)
+        channel.log(message, log_time=ns)
         self.counts[name] = self.counts.get(name, 0) + 1
 
     def attach(self, name: str, media_type: str, data: bytes) -> None:
-        self._writer.add_attachment(0, 0, name, media_type, data)
+        self._writer.attach(log_time=0, create_time=0, name=name, media_type=media_type, data=data)
 
     def metadata(self, name: str, data: dict[str, str]) -> None:
-        self._writer.add_metadata(name, {k: str(v) for k, v in data.items()})
+        self._writer.write_metadata(name, {k: str(v) for k, v in data.items()})
 
     def finish(self) -> None:
-        self._writer.finish()
+        self._writer.close()
+        for channel in self._channels.values():
+            channel.close()
 
 
 @dataclass(frozen=True)
@@ -215,7 +302,7 @@ def write_trace(
 @contextmanager
 def _cyclic_gc_paused():
     """Pause Python's cyclic garbage collector (reference counting goes on). A trace makes
-    ~10^6 short-lived dicts and lists, none in a reference cycle, and their churn alone
+    ~10^6 short-lived messages and lists, none in a reference cycle, and their churn alone
     sets off full collections that walk every object in the process: in a sweep, ~40 of
     ~90 ms each per run, 5 % of the whole experiment."""
     enabled = gc.isenabled()
@@ -272,18 +359,19 @@ def _write_maps(trace: TraceWriter, state, inputs: _Inputs) -> None:
     trace.write(T.COST_MAP, 0.0, grid_message(maps.cost, "cost"))
 
 
-def _mesh_model(mesh, eid: str, color) -> dict:
-    stl = mesh.export(file_type="stl")  # binary STL: compact, and Foxglove reads model/stl
-    model = {
-        "pose": pose((0.0, 0.0, 0.0)),
-        "scale": vec3((1.0, 1.0, 1.0)),
-        "color": rgba(color),
-        "override_color": True,
-        "url": "",
-        "media_type": "model/stl",
-        "data": base64.b64encode(stl).decode(),
-    }
-    return entity(eid, models=[model])
+def _model(mesh, color, at: Pose = ORIGIN) -> ModelPrimitive:
+    return ModelPrimitive(
+        pose=at,
+        scale=UNIT_SCALE,
+        color=rgba(color),
+        override_color=True,
+        media_type="model/stl",
+        data=mesh.export(file_type="stl"),  # binary STL: compact, and Foxglove reads model/stl
+    )
+
+
+def _mesh_model(mesh, eid: str, color) -> SceneEntity:
+    return entity(eid, models=[_model(mesh, color)])
 
 
 def _ground_z(state, xy: np.ndarray) -> np.ndarray:
@@ -304,23 +392,23 @@ def _write_world(trace: TraceWriter, state, inputs: _Inputs) -> None:
     entities += [
         _mesh_model(m, f"obstacle/{name}", T.OBSTACLE_COLOR) for name, m in world.obstacles.items()
     ]
-    trace.write(T.TERRAIN, 0.0, {"deletions": [], "entities": entities})
+    trace.write(T.TERRAIN, 0.0, scene(entities))
     poses = np.array([world.start, world.goal], dtype=float)
     z = _ground_z(state, poses[:, :2]) + 0.3
     arrows = []
     for (x, y, yaw), zz, name, c in zip(
         poses, z, ("start", "goal"), ((0, 0.6, 1, 1), (1, 0.2, 0.2, 1)), strict=False
     ):
-        arrow = {
-            "pose": pose((x, y, zz), yaw_quat(yaw)),
-            "shaft_length": 0.3,
-            "shaft_diameter": 0.04,
-            "head_length": 0.1,
-            "head_diameter": 0.1,
-            "color": rgba(c),
-        }
+        arrow = ArrowPrimitive(
+            pose=pose((x, y, zz), yaw_quat(yaw)),
+            shaft_length=0.3,
+            shaft_diameter=0.04,
+            head_length=0.1,
+            head_diameter=0.1,
+            color=rgba(c),
+        )
         arrows.append(entity(name, arrows=[arrow]))
-    trace.write(T.START_GOAL, 0.0, {"deletions": [], "entities": arrows})
+    trace.write(T.START_GOAL, 0.0, scene(arrows))
 
 
 def _write_plan(trace: TraceWriter, state, inputs: _Inputs) -> None:
@@ -328,19 +416,15 @@ def _write_plan(trace: TraceWriter, state, inputs: _Inputs) -> None:
     if path is not None and len(path.poses):
         poses = np.asarray(path.poses, dtype=float)
         z = _ground_z(state, poses[:, :2]) + 0.05
-        line = {
-            "type": 0,  # LINE_STRIP
-            "pose": pose((0.0, 0.0, 0.0)),
-            "thickness": 0.03,
-            "scale_invariant": False,
-            "points": [vec3((x, y, zz)) for (x, y, _), zz in zip(poses, z, strict=False)],
-            "color": rgba(T.PATH_COLOR),
-            "colors": [],
-            "indices": [],
-        }
-        trace.write(
-            T.BODY_PATH, 0.0, {"deletions": [], "entities": [entity("body_path", lines=[line])]}
+        line = LinePrimitive(
+            type=LinePrimitiveLineType.LineStrip,
+            pose=ORIGIN,
+            thickness=0.03,
+            scale_invariant=False,
+            points=[point3((x, y, zz)) for (x, y, _), zz in zip(poses, z, strict=False)],
+            color=rgba(T.PATH_COLOR),
         )
+        trace.write(T.BODY_PATH, 0.0, scene([entity("body_path", lines=[line])]))
     steps = getattr(state, "footsteps", None)
     if steps is None:
         return
@@ -354,14 +438,13 @@ def _write_plan(trace: TraceWriter, state, inputs: _Inputs) -> None:
         zip(np.asarray(steps.legs), np.asarray(steps.targets), strict=False)
     ):
         entities.append(_foothold(f"step/{i}", target, int(leg), radius, f"step {i}"))
-    trace.write(T.FOOTSTEPS, 0.0, {"deletions": [], "entities": entities})
+    trace.write(T.FOOTSTEPS, 0.0, scene(entities))
 
 
-def _foothold(eid: str, p, limb: int, radius: float, label: str) -> dict:
+def _foothold(eid: str, p, limb: int, radius: float, label: str) -> SceneEntity:
     d = 2 * radius
-    sphere = {"pose": pose(p), "size": vec3((d, d, d)), "color": rgba(T.LEG_COLORS[limb - 1])}
-    meta = [{"key": "limb", "value": str(limb)}, {"key": "label", "value": label}]
-    return entity(eid, spheres=[sphere], metadata=meta)
+    sphere = SpherePrimitive(pose=pose(p), size=vec3((d, d, d)), color=rgba(T.LEG_COLORS[limb - 1]))
+    return entity(eid, spheres=[sphere], metadata=(("limb", str(limb)), ("label", label)))
 
 
 def _write_robot_shapes(trace: TraceWriter, state, inputs: _Inputs) -> None:
@@ -373,10 +456,10 @@ def _write_robot_shapes(trace: TraceWriter, state, inputs: _Inputs) -> None:
     robot = getattr(state, "robot", None)
     if robot is None:
         return
-    trace.write(T.ROBOT, 0.0, {"deletions": [], "entities": _link_entities(robot)})
+    trace.write(T.ROBOT, 0.0, scene(_link_entities(robot)))
 
 
-def _link_entities(robot, prefix: str = "", color=T.LINK_COLOR) -> list[dict]:
+def _link_entities(robot, prefix: str = "", color=T.LINK_COLOR) -> list[SceneEntity]:
     """The frame-locked link shapes of ``robot`` in frames ``prefix + link`` (see above)."""
     spec = getattr(robot, "spec", None)
     foot_links = set(getattr(spec, "foot_links", ()))
@@ -393,7 +476,7 @@ def _link_entities(robot, prefix: str = "", color=T.LINK_COLOR) -> list[dict]:
                 prims["cubes"] = [_cube(_torso_size(spec), color)]
             else:
                 d = 2 * radius if link in foot_links else 0.06
-                sphere = {"pose": pose((0, 0, 0)), "size": vec3((d, d, d)), "color": rgba(color)}
+                sphere = SpherePrimitive(pose=ORIGIN, size=vec3((d, d, d)), color=rgba(color))
                 prims["spheres"] = [sphere]
         entities.append(entity(f"{prefix}link/{link}", frame=frame, frame_locked=True, **prims))
     return entities
@@ -407,24 +490,23 @@ def _shape_primitives(shapes, link_color=T.LINK_COLOR) -> dict[str, list]:
         p = pose(origin[:3, 3], Rotation.from_matrix(origin[:3, :3]).as_quat())
         color = rgba(link_color)
         if shape.kind == "box":
-            prims["cubes"].append({"pose": p, "size": vec3(shape.size), "color": color})
+            prims["cubes"].append(CubePrimitive(pose=p, size=vec3(shape.size), color=color))
         elif shape.kind == "sphere":
             d = 2 * shape.size[0]
-            prims["spheres"].append({"pose": p, "size": vec3((d, d, d)), "color": color})
+            prims["spheres"].append(SpherePrimitive(pose=p, size=vec3((d, d, d)), color=color))
         elif shape.kind == "cylinder":  # URDF and Foxglove cylinders both run along z
             r, length = shape.size[:2]
             size = vec3((2 * r, 2 * r, length))
             prims["cylinders"].append(
-                {"pose": p, "size": size, "bottom_scale": 1.0, "top_scale": 1.0, "color": color}
+                CylinderPrimitive(pose=p, size=size, bottom_scale=1.0, top_scale=1.0, color=color)
             )
         elif shape.kind == "mesh" and shape.mesh is not None:
-            model = _mesh_model(shape.mesh, "", link_color)["models"][0]
-            prims["models"].append({**model, "pose": p})
+            prims["models"].append(_model(shape.mesh, link_color, p))
     return prims
 
 
-def _cube(size, color=T.LINK_COLOR) -> dict:
-    return {"pose": pose((0, 0, 0)), "size": vec3(size), "color": rgba(color)}
+def _cube(size, color=T.LINK_COLOR) -> CubePrimitive:
+    return CubePrimitive(pose=ORIGIN, size=vec3(size), color=rgba(color))
 
 
 def _torso_size(spec) -> tuple[float, float, float]:
@@ -451,6 +533,8 @@ def _write_motion(trace: TraceWriter, state, inputs: _Inputs) -> None:
     times = motion.times
     torsos = np.asarray(motion.torso, dtype=float)
     qs = np.asarray(motion.joints, dtype=float)
+    feet = np.asarray(motion.feet, dtype=float)
+    stance = np.asarray(motion.stance, dtype=bool)
     ticks = inputs.options.ticks(motion.n_ticks, motion.dt)
     for first in range(0, len(ticks), _FK_CHUNK):
         chunk = ticks[first : first + _FK_CHUNK]
@@ -460,72 +544,82 @@ def _write_motion(trace: TraceWriter, state, inputs: _Inputs) -> None:
             if robot is not None and len(links) > 1
             else None
         )
-        rel_rows = None if rel is None else rel.tolist()  # plain floats: cheap dicts below
+        # plain floats and bools: the messages below are built from them without conversions
+        rel_rows = None if rel is None else rel.tolist()
+        torso_rows, q_rows = torsos[chunk].tolist(), qs[chunk].tolist()
+        feet_rows, stance_rows = feet[chunk].tolist(), stance[chunk].tolist()
         for j, k in enumerate(chunk.tolist()):
             t = float(times[k])
+            ns = to_ns(t)
+            ts = Timestamp(ns // NS, ns % NS)
             link_rel = None if rel is None else rel_rows[j]
-            trace.write(T.TF, t, {"transforms": _transforms(t, torsos[k], link_rel, links)})
+            trace.write_ns(T.TF, ns, _transforms(ts, torso_rows[j], link_rel, links))
             joints = [
-                {"name": n, "position": float(v)} for n, v in zip(joint_names, qs[k], strict=False)
+                JointState(name=n, position=v) for n, v in zip(joint_names, q_rows[j], strict=False)
             ]
-            trace.write(T.JOINT_STATES, t, {"timestamp": stamp(t), "joints": joints})
-            trace.write(T.FEET, t, _feet_update(t, motion.feet[k], motion.stance[k]))
-            trace.write(T.METRICS, t, _metrics(t, k, motion))
+            trace.write_ns(T.JOINT_STATES, ns, JointStates(timestamp=ts, joints=joints))
+            trace.write_ns(T.FEET, ns, _feet_update(ts, feet_rows[j], stance_rows[j]))
+            trace.write_ns(T.METRICS, ns, _metrics(t, k, motion))
 
 
 def _transforms(
-    t: float, torso: np.ndarray, rel: list | None, links: tuple[str, ...]
-) -> list[dict]:
-    """world -> base_link -> every link at ``t``; ``rel``: the links' poses in the torso frame.
+    ts: Timestamp, torso: list, rel: list | None, links: tuple[str, ...]
+) -> FrameTransforms:
+    """world -> base_link -> every link at ``ts``; ``rel``: the links' poses in the torso frame.
 
-    The hot loop of a trace (one dict per link per tick), so written out inline.
+    The hot loop of a trace (three messages per link per tick), so written out inline.
     """
-    ts = stamp(t)
     out = [_transform(ts, T.WORLD_FRAME, T.BASE_FRAME, torso[:3], torso[3:7])]
-    if rel is None:
-        return out
-    base = T.BASE_FRAME
-    out += [
-        {
-            "timestamp": ts,
-            "parent_frame_id": base,
-            "child_frame_id": name,
-            "translation": {"x": p[0], "y": p[1], "z": p[2]},
-            "rotation": {"x": p[3], "y": p[4], "z": p[5], "w": p[6]},
-        }
-        for name, p in zip(links[1:], rel[1:], strict=False)  # links[0] is the torso itself
-    ]
-    return out
+    if rel is not None:
+        base = T.BASE_FRAME
+        out += [
+            FrameTransform(
+                timestamp=ts,
+                parent_frame_id=base,
+                child_frame_id=name,
+                translation=Vector3(x=p[0], y=p[1], z=p[2]),
+                rotation=Quaternion(x=p[3], y=p[4], z=p[5], w=p[6]),
+            )
+            for name, p in zip(links[1:], rel[1:], strict=False)  # links[0] is the torso itself
+        ]
+    return FrameTransforms(transforms=out)
 
 
-def _transform(ts: dict, parent: str, child: str, p, q) -> dict:
-    return {
-        "timestamp": ts,
-        "parent_frame_id": parent,
-        "child_frame_id": child,
-        "translation": vec3(p),
-        "rotation": quat(q),
-    }
+def _transform(ts: Timestamp, parent: str, child: str, p, q) -> FrameTransform:
+    return FrameTransform(
+        timestamp=ts,
+        parent_frame_id=parent,
+        child_frame_id=child,
+        translation=vec3(p),
+        rotation=quat(q),
+    )
 
 
-def _feet_update(t: float, feet: np.ndarray, stance: np.ndarray) -> dict:
+_FOOT_SIZE = vec3((0.05, 0.05, 0.05))
+_STANCE = rgba(T.STANCE_COLOR)
+_SWING = rgba(T.SWING_COLOR)
+
+
+def _feet_update(ts: Timestamp, feet: list, stance: list) -> SceneUpdate:
+    """The commanded feet at ``ts`` (``feet``: rows of x, y, z; ``stance``: bools)."""
     spheres = [
-        {
-            "pose": pose(p),
-            "size": vec3((0.05, 0.05, 0.05)),
-            "color": rgba(T.STANCE_COLOR if on else T.SWING_COLOR),
-        }
-        for p, on in zip(
-            np.asarray(feet, dtype=float), np.asarray(stance, dtype=bool), strict=False
+        SpherePrimitive(
+            pose=Pose(position=Vector3(x=p[0], y=p[1], z=p[2]), orientation=IDENTITY),
+            size=_FOOT_SIZE,
+            color=_STANCE if on else _SWING,
         )
+        for p, on in zip(feet, stance, strict=False)
     ]
-    return {"deletions": [], "entities": [entity("feet", t, spheres=spheres)]}
+    feet_entity = SceneEntity(
+        timestamp=ts, frame_id=T.WORLD_FRAME, id="feet", lifetime=FOREVER, spheres=spheres
+    )
+    return SceneUpdate(entities=[feet_entity])
 
 
 def _metrics(t: float, k: int, motion) -> dict:
     margin = float(motion.stability_margin[k])
     return {
-        "timestamp": stamp(t),
+        "timestamp": json_stamp(t),
         "tick": k,
         "step": int(motion.step_index[k]),
         "ik_ok": bool(motion.ik_ok[k]),
@@ -567,7 +661,7 @@ def _write_sim(trace: TraceWriter, state, inputs: _Inputs) -> None:
         trace.write(
             T.SIM_ROBOT,
             0.0,
-            {"deletions": [], "entities": _link_entities(robot, T.SIM_PREFIX, T.SIM_LINK_COLOR)},
+            scene(_link_entities(robot, T.SIM_PREFIX, T.SIM_LINK_COLOR)),
         )
     idx = sim_ticks(t_all, dt)
     idx = idx[inputs.options.ticks(len(idx), dt)]  # one per motion tick kept
@@ -598,7 +692,7 @@ def _write_sim(trace: TraceWriter, state, inputs: _Inputs) -> None:
                     _transform(ts, base, T.SIM_PREFIX + name, p[:3], p[3:7])
                     for name, p in zip(links[1:], rel[j, 1:], strict=False)
                 ]
-            trace.write(T.SIM_TF, t, {"transforms": tf})
+            trace.write(T.SIM_TF, t, FrameTransforms(transforms=tf))
             trace.write(T.SIM_CONTACTS, t, _contacts_update(t, feet[i], contacts[i], force[i]))
             trace.write(T.SIM_METRICS, t, _sim_metrics(t, i, int(k), metrics))
 
@@ -617,8 +711,31 @@ def _relative_link_poses(robot, torsos: np.ndarray, qs: np.ndarray) -> np.ndarra
     pos = np.einsum("mji,mlj->mli", r_t, mats[:, :, :3, 3] - torsos[:, None, :3])
     rot = np.swapaxes(r_t, 1, 2)[:, None] @ mats[:, :, :3, :3]
     m, n_links = rot.shape[:2]
-    quats = Rotation.from_matrix(rot.reshape(-1, 3, 3)).as_quat().reshape(m, n_links, 4)
+    quats = _quaternions(rot.reshape(-1, 3, 3)).reshape(m, n_links, 4)
     return np.concatenate([pos, quats], axis=2)
+
+
+def _quaternions(rot: np.ndarray) -> np.ndarray:
+    """``(n, 4)`` unit quaternions (xyzw) of ``n`` rotation matrices ``(n, 3, 3)``.
+
+    Shepperd's method, each matrix by its largest of w, x, y, z, as scipy's
+    ``Rotation.from_matrix`` does (the same numbers), without its checks for matrices that
+    are not rotations (these are products of rotations): ~3x faster on a run's /tf.
+    """
+    (m00, m01, m02), (m10, m11, m12), (m20, m21, m22) = np.moveaxis(rot, 0, -1)
+    trace = m00 + m11 + m22
+    # the four candidates, each exact where its own component is the largest
+    candidates = np.stack(
+        [
+            (1.0 - trace + 2.0 * m00, m10 + m01, m20 + m02, m21 - m12),  # x largest
+            (m01 + m10, 1.0 - trace + 2.0 * m11, m21 + m12, m02 - m20),  # y largest
+            (m02 + m20, m12 + m21, 1.0 - trace + 2.0 * m22, m10 - m01),  # z largest
+            (m21 - m12, m02 - m20, m10 - m01, 1.0 + trace),  # w largest
+        ]
+    )  # (4 candidates, 4 components, n)
+    choice = np.argmax(np.stack([m00, m11, m22, trace]), axis=0)
+    q = np.take_along_axis(candidates, choice[None, None, :], axis=0)[0].T
+    return q / np.linalg.norm(q, axis=1, keepdims=True)
 
 
 def _planned_torso(motion, t: np.ndarray) -> np.ndarray:
@@ -635,24 +752,23 @@ def _z_axis(q: np.ndarray) -> np.ndarray:
     return Rotation.from_quat(q).apply((0.0, 0.0, 1.0))
 
 
-def _contacts_update(t: float, feet, contacts: np.ndarray, force: np.ndarray) -> dict:
+_SIM_FOOT_SIZE = vec3((0.06, 0.06, 0.06))
+_CONTACT = rgba(T.CONTACT_COLOR)
+_NO_CONTACT = rgba(T.NO_CONTACT_COLOR)
+
+
+def _contacts_update(t: float, feet, contacts: np.ndarray, force: np.ndarray) -> SceneUpdate:
     """One entity per simulated foot: green in contact, red in the air; its force in metadata."""
     entities = []
     for limb, (p, on, f) in enumerate(
         zip(np.asarray(feet, dtype=float), contacts, force, strict=False), 1
     ):
-        sphere = {
-            "pose": pose(p),
-            "size": vec3((0.06, 0.06, 0.06)),
-            "color": rgba(T.CONTACT_COLOR if on else T.NO_CONTACT_COLOR),
-        }
-        meta = [
-            {"key": "limb", "value": str(limb)},
-            {"key": "contact", "value": str(bool(on)).lower()},
-            {"key": "force_n", "value": f"{float(f):.2f}"},
-        ]
+        sphere = SpherePrimitive(
+            pose=pose(p), size=_SIM_FOOT_SIZE, color=_CONTACT if on else _NO_CONTACT
+        )
+        meta = (("limb", str(limb)), ("contact", str(bool(on)).lower()), ("force_n", f"{f:.2f}"))
         entities.append(entity(f"sim/foot/{limb}", t, spheres=[sphere], metadata=meta))
-    return {"deletions": [], "entities": entities}
+    return scene(entities)
 
 
 def _sim_metric_arrays(rec: dict, idx: np.ndarray, motion) -> dict[str, np.ndarray]:
@@ -694,7 +810,7 @@ def _sim_metric_arrays(rec: dict, idx: np.ndarray, motion) -> dict[str, np.ndarr
 def _sim_metrics(t: float, i: int, sample: int, m: dict[str, np.ndarray]) -> dict:
     """Message ``i`` of /sim/metrics (physics step ``sample``) from ``_sim_metric_arrays``."""
     out: dict[str, Any] = {
-        "timestamp": stamp(t),
+        "timestamp": json_stamp(t),
         "tick": int(m["tick"][i]),
         "sample": sample,
         "torso_err_m": float(m["torso_err_m"][i]) if "torso_err_m" in m else 0.0,

@@ -2,6 +2,11 @@
 
 Anyone reading a ``trace.mcap`` (a Foxglove layout, a notebook, a test) finds here what
 each topic holds. Frames are z-up, metres, quaternions xyzw.
+
+A ``foxglove.*`` topic is protobuf, with the schema the Foxglove SDK ships (its
+``foxglove.messages`` classes write it). quadnav's own topics (``quadnav.*``) are JSON, with
+the JSON Schemas below: closed (no property they do not list), every property always
+written is required, and the tests check every message of a trace against them.
 """
 
 from __future__ import annotations
@@ -61,7 +66,7 @@ ALL_TOPICS = PLAN_TOPICS + SIM_TOPICS
 # ---- attachments -------------------------------------------------------------------------------
 CONFIG_ATTACHMENT = "config.yaml"  # the composed config, as YAML
 CONFIG_MEDIA_TYPE = "application/yaml"
-PROFILE = ""  # no ROS profile: plain JSON messages
+PROFILE = ""  # no ROS profile: Foxglove's protobuf messages and quadnav's JSON ones
 
 # ---- colours (r, g, b, a) -----------------------------------------------------------------------
 # one colour per leg, limb order 1 FL, 2 FR, 3 BR, 4 BL (same as the figures)
@@ -82,7 +87,10 @@ CONTACT_COLOR = (0.1, 0.8, 0.1, 1.0)  # simulated foot touching the world
 NO_CONTACT_COLOR = (0.9, 0.1, 0.1, 1.0)  # simulated foot in the air
 
 # ---- the /metrics schema ------------------------------------------------------------------------
+_SCHEMA_DIALECT = "https://json-schema.org/draft/2020-12/schema"
+_FOUR_BOOLS = {"type": "array", "items": {"type": "boolean"}, "minItems": 4, "maxItems": 4}
 METRICS_SCHEMA = {
+    "$schema": _SCHEMA_DIALECT,
     "title": "quadnav.Metrics",
     "description": "Per-tick checks of the motion (one message per control tick)",
     "type": "object",
@@ -92,9 +100,11 @@ METRICS_SCHEMA = {
             "title": "time",
             "properties": {
                 "sec": {"type": "integer", "minimum": 0},
-                "nsec": {"type": "integer", "minimum": 0},
+                "nsec": {"type": "integer", "minimum": 0, "maximum": 999_999_999},
             },
-            "description": "Motion time of the tick",
+            "required": ["sec", "nsec"],
+            "additionalProperties": False,
+            "description": "Motion time of the tick (from 0 at the start of the motion)",
         },
         "tick": {"type": "integer", "minimum": 0, "description": "Control tick index"},
         "step": {"type": "integer", "description": "Footstep the tick belongs to"},
@@ -106,30 +116,26 @@ METRICS_SCHEMA = {
             "description": "Metres from the CoM projection to the support polygon edge; "
             "negative = outside; null = unknown",
         },
-        "stance": {
-            "type": "array",
-            "items": {"type": "boolean"},
-            "description": "Feet on the ground, limbs 1..4",
-        },
+        "stance": {**_FOUR_BOOLS, "description": "Feet on the ground, limbs 1..4"},
     },
     "required": [
         "timestamp",
         "tick",
+        "step",
         "ik_ok",
         "self_collision",
         "env_collision",
         "stability_margin",
+        "stance",
     ],
+    "additionalProperties": False,
 }
-
-
-def metrics_schema_bytes() -> bytes:
-    return json.dumps(METRICS_SCHEMA, separators=(",", ":")).encode()
 
 
 # ---- the /sim/metrics schema --------------------------------------------------------------------
 _FOUR_NUMBERS = {"type": "array", "items": {"type": "number"}, "minItems": 4, "maxItems": 4}
 SIM_METRICS_SCHEMA = {
+    "$schema": _SCHEMA_DIALECT,
     "title": "quadnav.SimMetrics",
     "description": "The physics replay against the plan, one message per motion tick",
     "type": "object",
@@ -144,7 +150,10 @@ SIM_METRICS_SCHEMA = {
         "torso_err_xyz_m": {
             "type": "array",
             "items": {"type": "number"},
-            "description": "Simulated minus planned torso position x, y, z (m)",
+            "minItems": 3,
+            "maxItems": 3,
+            "description": "Simulated minus planned torso position x, y, z (m); "
+            "only with the plan's motion",
         },
         "tilt_deg": {
             "type": "number",
@@ -154,15 +163,10 @@ SIM_METRICS_SCHEMA = {
             "type": "number",
             "description": "Largest |measured - commanded| joint position (rad)",
         },
-        "contacts": {
-            "type": "array",
-            "items": {"type": "boolean"},
-            "description": "Simulated foot touches the world, limbs 1..4",
-        },
+        "contacts": {**_FOUR_BOOLS, "description": "Simulated foot touches the world, limbs 1..4"},
         "planned_stance": {
-            "type": "array",
-            "items": {"type": "boolean"},
-            "description": "Planned stance, limbs 1..4",
+            **_FOUR_BOOLS,
+            "description": "Planned stance, limbs 1..4; only with the plan's motion",
         },
         "contact_force_n": {
             **_FOUR_NUMBERS,
@@ -177,7 +181,19 @@ SIM_METRICS_SCHEMA = {
             "description": "Total contact force over the robot's weight",
         },
     },
-    "required": ["timestamp", "tick", "torso_err_m", "tilt_deg", "contacts", "contact_force_n"],
+    "required": [
+        "timestamp",
+        "tick",
+        "sample",
+        "torso_err_m",
+        "tilt_deg",
+        "joint_err_rad",
+        "contacts",
+        "contact_force_n",
+        "body_contact_force_n",
+        "load_frac",
+    ],
+    "additionalProperties": False,
 }
 
 # the trace's own (non-Foxglove) schemas, by name

@@ -2,10 +2,9 @@
 
 from __future__ import annotations
 
-import json
-
 import pytest
-from mcap.reader import make_reader
+
+from tests.io.test_trace import check_schemas, read_trace
 
 FAST = ["heightmap.resolution=0.1"]
 
@@ -19,16 +18,10 @@ def _run(cfg_factory, tmp_path, *overrides):
 
 
 def _read(path):
-    with open(path, "rb") as f:
-        reader = make_reader(f)
-        summary = reader.get_summary()
-        counts: dict[str, int] = {}
-        for _, channel, message in reader.iter_messages():
-            json.loads(message.data)
-            counts[channel.topic] = counts.get(channel.topic, 0) + 1
-    for channel in summary.channels.values():
-        assert summary.schemas[channel.schema_id].encoding == "jsonschema"
-    return summary, counts
+    """The trace's summary and message count per topic, every message decoded (read_trace)."""
+    summary, msgs, _, _ = read_trace(path)
+    check_schemas(summary)
+    return summary, {topic: len(messages) for topic, messages in msgs.items()}
 
 
 def test_run_stopped_after_maps_leaves_trace_and_figure(cfg_factory, tmp_path):

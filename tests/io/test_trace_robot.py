@@ -2,11 +2,8 @@
 
 from __future__ import annotations
 
-import json
-
 import numpy as np
 import pytest
-from mcap.reader import make_reader
 from scipy.spatial.transform import Rotation
 
 from quadnav.gait.base import Motion
@@ -14,6 +11,7 @@ from quadnav.io.trace import write_trace
 from quadnav.io.trace_options import TraceOptions
 from quadnav.robot import model
 from tests.io.synthetic import RunState, ramp_maps
+from tests.io.test_trace import check_schemas, read_trace
 
 
 @pytest.fixture(scope="module")
@@ -50,35 +48,37 @@ def test_tf_reproduces_link_poses(tmp_path, robot):
     motion = nominal_walk(robot)
     state = RunState(robot=robot, maps=ramp_maps(), motion=motion)
     path = write_trace(tmp_path / "trace.mcap", state, TraceOptions(rate_hz=None))
-    with open(path, "rb") as f:
-        msgs = {}
-        for _, channel, message in make_reader(f).iter_messages():
-            msgs.setdefault(channel.topic, []).append(json.loads(message.data))
+    summary, decoded, _, _ = read_trace(path)  # every message decoded (see read_trace)
+    check_schemas(summary)
+    msgs = {topic: [m for _, m in messages] for topic, messages in decoded.items()}
     assert len(msgs["/joint_states"]) == motion.n_ticks
-    assert [j["name"] for j in msgs["/joint_states"][0]["joints"]] == list(robot.joint_names)
+    assert [j.name for j in msgs["/joint_states"][0].joints] == list(robot.joint_names)
+
+    def vec(v, axes="xyz"):
+        return np.array([getattr(v, a) for a in axes])
 
     k = 3
-    tfs = {t["child_frame_id"]: t for t in msgs["/tf"][k]["transforms"]}
+    tfs = {t.child_frame_id: t for t in msgs["/tf"][k].transforms}
     assert set(tfs) == {"base_link", *robot.link_names[1:]}
     base = tfs["base_link"]
-    r_base = Rotation.from_quat([base["rotation"][a] for a in "xyzw"])
-    p_base = np.array([base["translation"][a] for a in "xyz"])
+    r_base = Rotation.from_quat(vec(base.rotation, "xyzw"))
+    p_base = vec(base.translation)
     expected = robot.link_poses(motion.torso[k], motion.joints[k])
     for name, pose in zip(robot.link_names[1:], expected[1:], strict=True):
         t = tfs[name]
-        p = p_base + r_base.apply([t["translation"][a] for a in "xyz"])
-        r = r_base * Rotation.from_quat([t["rotation"][a] for a in "xyzw"])
+        p = p_base + r_base.apply(vec(t.translation))
+        r = r_base * Rotation.from_quat(vec(t.rotation, "xyzw"))
         assert p == pytest.approx(pose[:3], abs=1e-9)
         assert abs(np.dot(r.as_quat(), pose[3:7])) == pytest.approx(1.0, abs=1e-9)
 
     # every link with URDF geometry draws it; the shapes follow their link's frame
-    entities = msgs["/scene/robot"][0]["entities"]
+    entities = msgs["/scene/robot"][0].entities
     assert len(entities) == len(robot.link_names)
     with_geometry = [
         name for name, s in zip(robot.link_names, robot.link_shapes(), strict=True) if s
     ]
-    drawn = {e["id"].removeprefix("link/"): e for e in entities}
+    drawn = {e.id.removeprefix("link/"): e for e in entities}
     for name in with_geometry:
         e = drawn[name]
-        n_prims = sum(len(e[k]) for k in ("cubes", "spheres", "cylinders", "models"))
-        assert n_prims >= 1 and e["frame_locked"]
+        n_prims = sum(len(getattr(e, k)) for k in ("cubes", "spheres", "cylinders", "models"))
+        assert n_prims >= 1 and e.frame_locked

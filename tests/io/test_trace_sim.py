@@ -68,17 +68,18 @@ def test_synthetic_replay_reads_back_as_a_second_robot(tmp_path):
 
     # the tree: world -> sim/world -> sim/base_link -> sim/<link>; sim torso where the replay was
     k = 4
-    edges = {(x["parent_frame_id"], x["child_frame_id"]): x for x in tf[k][1]["transforms"]}
+    edges = {(x.parent_frame_id, x.child_frame_id): x for x in tf[k][1].transforms}
     assert ("world", "sim/world") in edges and ("sim/world", "sim/base_link") in edges
     links = state.robot.link_names[1:]
     assert {("sim/base_link", f"sim/{name}") for name in links} <= set(edges)
-    base = edges[("sim/world", "sim/base_link")]["translation"]
-    np.testing.assert_allclose([base["x"], base["y"], base["z"]], rec["torso"][expected[k], :3])
+    base = edges[("sim/world", "sim/base_link")].translation
+    np.testing.assert_allclose([base.x, base.y, base.z], rec["torso"][expected[k], :3])
+    assert edges[("sim/world", "sim/base_link")].timestamp.ToNanoseconds() == times[k]
     # a foot frame from forward kinematics: 0.4 m below the torso (StandInRobot)
-    foot = edges[("sim/base_link", "sim/foot1")]["translation"]
-    assert foot["z"] == pytest.approx(-0.4)
+    foot = edges[("sim/base_link", "sim/foot1")].translation
+    assert foot.z == pytest.approx(-0.4)
     # the planned tree is untouched: base_link is still the child of world in /tf
-    assert all(x["child_frame_id"] != "sim/base_link" for x in msgs["/tf"][0][1]["transforms"])
+    assert all(x.child_frame_id != "sim/base_link" for x in msgs["/tf"][0][1].transforms)
 
     # the error against the plan is the offset put in; contacts and forces as recorded
     metrics = [m for _, m in msgs["/sim/metrics"]]
@@ -88,14 +89,20 @@ def test_synthetic_replay_reads_back_as_a_second_robot(tmp_path):
     assert metrics[k]["contact_force_n"] == [100.0 if c else 0.0 for c in metrics[k]["contacts"]]
     assert metrics[k]["load_frac"] == pytest.approx(sum(metrics[k]["contact_force_n"]) / 300.0)
     assert metrics[k]["joint_err_rad"] == pytest.approx(0.001)
-    feet = msgs["/sim/contacts"][k][1]["entities"]
-    assert [e["id"] for e in feet] == [f"sim/foot/{n}" for n in range(1, 5)]
-    green = [e["spheres"][0]["color"]["g"] > 0.5 for e in feet]
+    feet = msgs["/sim/contacts"][k][1].entities
+    assert [e.id for e in feet] == [f"sim/foot/{n}" for n in range(1, 5)]
+    green = [e.spheres[0].color.g > 0.5 for e in feet]
     assert green == metrics[k]["contacts"]
+    meta = {m.key: m.value for m in feet[0].metadata}
+    assert meta == {
+        "limb": "1",
+        "contact": str(metrics[k]["contacts"][0]).lower(),
+        "force_n": "100.00" if metrics[k]["contacts"][0] else "0.00",
+    }
 
     # the ghost robot's shapes are locked to the sim/ frames
     (robot,) = msgs["/sim/robot"]
-    assert {e["frame_id"] for e in robot[1]["entities"]} == {"sim/base_link"} | {
+    assert {e.frame_id for e in robot[1].entities} == {"sim/base_link"} | {
         f"sim/{name}" for name in links
     }
 
@@ -138,8 +145,8 @@ def test_real_standing_replay_in_the_trace(tmp_path):
     times = [t for t, _ in tf]
     assert times == sorted(times)
     assert len(msgs["/tf"]) == motion.n_ticks  # the planned robot, tick for tick
-    last = tf[-1][1]["transforms"]
-    frames = {x["child_frame_id"] for x in last}
+    last = tf[-1][1].transforms
+    frames = {x.child_frame_id for x in last}
     assert {f"sim/{name}" for name in robot.link_names[1:]} <= frames
     # standing still: the simulated torso stays within 5 mm of the plan, upright, on four feet
     metrics = [m for _, m in msgs["/sim/metrics"]]
@@ -148,11 +155,14 @@ def test_real_standing_replay_in_the_trace(tmp_path):
     assert metrics[-1]["contacts"] == [True] * 4
     assert metrics[-1]["load_frac"] == pytest.approx(1.0, rel=0.05)
     # the simulated foot frames match the replay's recorded feet (forward kinematics agrees)
-    base = next(x for x in last if x["child_frame_id"] == "sim/base_link")
+    base = next(x for x in last if x.child_frame_id == "sim/base_link")
     torso = np.array(
-        [*(base["translation"][a] for a in "xyz"), *(base["rotation"][a] for a in "xyzw")]
+        [
+            *(getattr(base.translation, a) for a in "xyz"),
+            *(getattr(base.rotation, a) for a in "xyzw"),
+        ]
     )
     foot_link = robot.spec.foot_links[0]
-    rel = next(x for x in last if x["child_frame_id"] == f"sim/{foot_link}")["translation"]
-    foot = torso[:3] + Rotation.from_quat(torso[3:]).apply([rel[a] for a in "xyz"])
+    rel = next(x for x in last if x.child_frame_id == f"sim/{foot_link}").translation
+    foot = torso[:3] + Rotation.from_quat(torso[3:]).apply([getattr(rel, a) for a in "xyz"])
     np.testing.assert_allclose(foot, result["trace"]["feet"][-1, 0], atol=2e-3)
