@@ -264,3 +264,46 @@ def sweep_figures(df, out_dir: str | Path) -> list[Path]:
     ax.legend(title="planner/body", fontsize=8)
     written.append(_save(fig, out_dir / "success_rate.png"))
     return written
+
+
+# ---- rejection reasons (quadnav-report --reasons) ---------------------------------------------
+
+REASON_UNITS = {
+    "body": "candidate torso states turned down",
+    "steps": "candidate footholds turned down",
+    "crawl": "failed ticks (unstable: runs)",
+}
+
+
+def reasons_figure(table, path: str | Path) -> Path:
+    """The table of ``quadnav.io.reasons.reasons_table``: a panel per stage (body planner,
+    step planner, crawl), a group of bars per reason, one bar per world (and planner, when a
+    world ran several), each count summed over the world's runs. A panel whose nonzero
+    counts span more than a hundredfold is drawn on a log scale (a zero bar is then absent)."""
+    from quadnav.io.reasons import STAGES
+
+    stages = [s for s in STAGES if len(table) and (table["stage"] == s).any()]
+    fig, axes = _figure(5.0 * max(len(stages), 1), 4.2, ncols=max(len(stages), 1))
+    if not stages:
+        axes[0].text(0.5, 0.5, "no runs", ha="center", va="center", transform=axes[0].transAxes)
+        axes[0].set_axis_off()
+    for ax, stage in zip(axes, stages, strict=False):
+        rows = table[table["stage"] == stage]
+        reasons = [c for c in table.columns[6:] if rows[c].notna().any()]
+        several = rows.groupby("world")["planner"].nunique().max() > 1
+        x = np.arange(len(reasons))
+        width = 0.8 / max(len(rows), 1)
+        values = []
+        for i, (_, r) in enumerate(rows.iterrows()):
+            v = np.array([float(r[c]) for c in reasons])
+            values.append(v)
+            label = f"{r['world']} / {r['planner']}" if several else str(r["world"])
+            ax.bar(x + (i - (len(rows) - 1) / 2) * width, v, width, label=label)
+        positive = np.concatenate(values)[np.concatenate(values) > 0] if values else []
+        if len(positive) and positive.max() > 100 * positive.min():
+            ax.set_yscale("log")
+        ax.set_xticks(x, reasons, rotation=30, ha="right")
+        ax.set_ylabel(f"{REASON_UNITS.get(stage, 'count')}, summed")
+        ax.set_title(STAGES[stage][0].split(":")[0] + f" ({STAGES[stage][1]})")
+        ax.legend(title="world / planner" if several else "world", fontsize=7, title_fontsize=8)
+    return _save(fig, Path(path))

@@ -41,6 +41,7 @@ RESULT_COLUMNS: tuple[str, ...] = (
     "step_search_s",
     "control_loop_s",
     "hl_expansions",
+    "body_rejections",
     "step_expansions",
     "step_rejections",
     "step_progress_m",

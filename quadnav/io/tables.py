@@ -16,6 +16,9 @@ then the rest) into ``--out`` (default: the first DIR), and prints the Markdown 
 - ``--suite`` writes the terrain suite's table instead (``terrain_suite.csv``/``.md``): a row
   per world with the success rate, each failure status's count, median and 95th-percentile
   time of each stage, and IK-failure ticks and collision seconds summed over the runs.
+- ``--reasons`` writes why plans fail instead (``reasons.csv``/``.md``/``.png``,
+  ``quadnav.io.reasons``): the body and step planners' rejections per rule and the crawl's
+  failed ticks, summed per world x planner.
 - ``--with-report`` adds the report's own numbers (its Results table) as rows with
   ``source = report``, so a reproduction reads beside the original.
 """
@@ -494,6 +497,13 @@ def parse_args(argv: Sequence[str]) -> argparse.Namespace:
         "Wilson intervals: robustness_KEY.csv and a PNG per world (quadnav.io.robustness)",
     )
     p.add_argument(
+        "--reasons",
+        action="store_true",
+        help="why plans fail: the body planner's and the step planner's rejections and the "
+        "crawl's failed ticks, summed per world x planner: reasons.csv, reasons.md and "
+        "reasons.png (quadnav.io.reasons)",
+    )
+    p.add_argument(
         "--ompl-log",
         type=Path,
         metavar="OUT",
@@ -543,6 +553,10 @@ def main(argv: Sequence[str] | None = None) -> int:
         logs = write_logs(args.dirs, args.ompl_log)
         print(f"quadnav-report: {len(logs)} OMPL log(s) -> {args.ompl_log}", file=sys.stderr)
         return 0 if logs else 1
+    if args.reasons:
+        from quadnav.io.reasons import report_reasons
+
+        return report_reasons(df, args.dirs, args.out or Path(args.dirs[0]))
     if args.robustness:
         from quadnav.io.robustness import report_robustness
 

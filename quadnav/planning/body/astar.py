@@ -24,6 +24,19 @@
 - **Goal (Algorithm 4).** The first popped state whose error (the heuristic's distance,
   unweighted by w_h) is below ``goal_threshold``; the exact goal pose is appended.
 
+Rejections (``BodyPath.rejections``, the row's ``body_rejections``; ``BODY_REJECTIONS``):
+every successor of an expanded state the search turned down, once per (state, move) as the
+loop meets it: one it cannot enter, under the rule that makes it untraversable (``region``
+for the lattice's border and feet off the map, then ``unknown``, ``cost``, ``height_spread``,
+``reach``, ``body_clearance``: ``Traversability.reasons``), and a traversable one whose
+heuristic bound is inf as ``dead_end`` (rare: the bounds are consistent and the moves
+symmetric, so a traversable neighbour of an expanded state has a finite bound; but a plan
+whose start the bound proves cut off fails before searching with ``dead_end`` 1); ``budget``
+is 1 when the search ran out of ``max_expansions`` or ``time_budget_s`` (heuristic=auto's
+switch to the exact bound is not).
+The loop itself is unchanged: the states it expands are recorded by the goal test and their
+successors classified in numpy after the search (``_RejectionCounter``).
+
 Speed: the foot cost of every lattice state is computed up front in one vectorised pass
 (``Traversability.cost_grid``), the lattice carries a one-state border of untraversable
 states so a successor is one addition of a precomputed offset, and the heuristic and goal
@@ -60,17 +73,20 @@ them out saves a quarter of the lattice.
 
 from __future__ import annotations
 
+import itertools
 import math
 import time
+from collections import defaultdict
 from dataclasses import dataclass, replace
 
 import numpy as np
 
 from quadnav.errors import ConfigError, StageFailure
 from quadnav.maps.terrain import TerrainMaps
-from quadnav.planning.body.base import BodyPath, BodyPlanner
+from quadnav.planning.body.base import BODY_REJECTIONS, BodyPath, BodyPlanner
 from quadnav.planning.body.traversability import (
     StateCostConfig,
+    Traversability,
     check_number,
     wrap_angle,
 )
@@ -219,6 +235,7 @@ class AStarBodyPlanner(BodyPlanner):
         goal = tuple(float(v) for v in goal)
         trav = cfg.traversability(maps, base_state)
         end_cost = trav.check_endpoints(start, goal, t0)
+        rejected = dict.fromkeys(BODY_REJECTIONS, 0)  # successors turned down, per rule
         # no lattice state beyond where the feet can all be on the map (they would all be
         # untraversable): the same plan on ~1/3 fewer states
         yaws = start[2] + math.radians(cfg.dyaw_deg) * np.arange(cfg.n_yaw)
@@ -244,6 +261,7 @@ class AStarBodyPlanner(BodyPlanner):
                 f"(closest {float(err.min()):.3g}); raise goal_threshold or refine the lattice",
                 hl_search_s=time.perf_counter() - t0,
                 hl_expansions=0,
+                body_rejections=dict(rejected),
             )
         foot_cost = trav.cost_grid(lat.xs, lat.ys, lat.yaws)
         foot_cost[:, [0, -1], :] = np.inf  # the border outside the region
@@ -258,24 +276,38 @@ class AStarBodyPlanner(BodyPlanner):
         elif bounded and cfg.heuristic == "lattice":
             h = np.maximum(h, cfg.w_h * self._lattice_bound(lat, entry, err))
         s0 = lat.index_of(start)
+        offsets = self._offsets(lat)
+        counter = _RejectionCounter(lat, trav, entry, offsets, rejected)
 
         def check_reachable(h: np.ndarray, expansions: int) -> None:
             if not math.isfinite(h[s0]):  # the bounds see walls: fail before searching
+                counter.finish()
+                rejected["dead_end"] += 1  # the start itself, cut off from the goal
                 raise StageFailure(
                     "no_body_path",
                     f"the goal is cut off: no chain of traversable states joins start and goal "
                     f"(bound of heuristic={cfg.heuristic})",
                     hl_search_s=time.perf_counter() - t0,
                     hl_expansions=expansions,
+                    body_rejections=dict(rejected),
                 )
 
         check_reachable(h, 0)
-        is_goal = memoryview((err < cfg.goal_threshold).view(np.uint8)).__getitem__
-        moves = self._successors(lat, entry)
+        goals = np.flatnonzero(err < cfg.goal_threshold).tolist()
+        moves = self._successors(lat, entry, offsets)
 
         def search(h: np.ndarray, max_expansions: int) -> SearchResult:
             left_s = max(cfg.time_budget_s - (time.perf_counter() - t0), 0.0)
-            return astar(s0, moves, h, is_goal, lat.size, max_expansions, left_s)
+            # the goal test, which also records the states it is asked about: 1 for a goal
+            # state, else 0, inserted (C: defaultdict(int)). The search asks once per popped
+            # state, just before expanding it, so the first `expansions` keys after the goals
+            # are the states expanded; their successors are counted after the search, in
+            # numpy (nothing added per successor in the loop)
+            tested = defaultdict(int, dict.fromkeys(goals, 1))
+            result = astar(s0, moves, h, tested.__getitem__, lat.size, max_expansions, left_s)
+            n = len(goals)
+            counter.add(h, list(itertools.islice(tested, n, n + result.expansions)))
+            return result
 
         switch = exact_fits and cfg.max_expansions > cfg.auto_expansions
         if bounded and cfg.heuristic == "auto" and switch:
@@ -292,6 +324,9 @@ class AStarBodyPlanner(BodyPlanner):
                 result = replace(result, expansions=result.expansions + spent)
         else:
             result = search(h, cfg.max_expansions)
+        counter.finish()
+        if result.status in (EXPANSION_BUDGET, TIME_BUDGET):
+            rejected["budget"] += 1
         if not result.found:
             why = {
                 EXPANSION_BUDGET: f"max_expansions={cfg.max_expansions} ran out",
@@ -302,6 +337,7 @@ class AStarBodyPlanner(BodyPlanner):
                 f"A* found no body path after {result.expansions} expansions: {why}",
                 hl_search_s=time.perf_counter() - t0,
                 hl_expansions=result.expansions,
+                body_rejections=dict(rejected),
             )
         poses = lat.poses(result.path)
         cost = result.cost
@@ -312,7 +348,9 @@ class AStarBodyPlanner(BodyPlanner):
             cost += cfg.w_g * (float(end_cost[1]) + cfg.step_weight * step)
             poses = np.vstack([poses, goal])
         poses[:, 2] = wrap_angle(poses[:, 2])
-        return BodyPath(poses, float(cost), result.expansions, time.perf_counter() - t0)
+        return BodyPath(
+            poses, float(cost), result.expansions, time.perf_counter() - t0, dict(rejected)
+        )
 
     def _goal_error(self, lat: Lattice, goal: Pose2) -> np.ndarray:
         """Algorithm 4's error of every lattice state, flat by id (the heuristic: w_h times it)."""
@@ -349,15 +387,24 @@ class AStarBodyPlanner(BodyPlanner):
         cost += cfg.w_turn * math.radians(cfg.dyaw_deg) * np.abs(MOVES[:, 2])
         return cfg.w_g * cost
 
-    def _successors(self, lat: Lattice, entry: np.ndarray) -> LatticeMoves:
-        """The 26 moves as id offsets per yaw plane; ``entry`` is w_g * foot cost by id."""
+    @staticmethod
+    def _offsets(lat: Lattice) -> np.ndarray:
+        """``(n_yaw, 26)``: the id offset of each move from a state in yaw bin k (the yaw
+        wraps, x and y never leave the lattice from a traversable state thanks to the
+        untraversable border)."""
         n_yaw, ny, nx = lat.shape
         k = np.arange(n_yaw)[:, None]
-        # id offset of each move from a state in yaw bin k (the yaw wraps, x and y never
-        # leave the lattice from a traversable state thanks to the untraversable border)
-        offsets = ((k + MOVES[:, 2]) % n_yaw - k) * (ny * nx) + MOVES[:, 1] * nx + MOVES[:, 0]
+        return ((k + MOVES[:, 2]) % n_yaw - k) * (ny * nx) + MOVES[:, 1] * nx + MOVES[:, 0]
+
+    def _successors(
+        self, lat: Lattice, entry: np.ndarray, offsets: np.ndarray | None = None
+    ) -> LatticeMoves:
+        """The 26 moves as id offsets per yaw plane (``offsets``, default ``_offsets``);
+        ``entry`` is w_g * foot cost by id."""
+        offsets = self._offsets(lat) if offsets is None else offsets
         move_cost = self._plane_move_costs(lat)
-        return LatticeMoves(offsets.tolist(), move_cost.tolist(), entry, ny * nx)
+        group = lat.shape[1] * lat.shape[2]
+        return LatticeMoves(offsets.tolist(), move_cost.tolist(), entry, group)
 
     def _terrain_bound(self, lat: Lattice, foot_cost: np.ndarray, goal: Pose2) -> np.ndarray:
         """(ny, nx) lower bound on the cost-to-go: Dijkstra over x-y cells, each entered at
@@ -474,3 +521,71 @@ class AStarBodyPlanner(BodyPlanner):
         dist = dijkstra(graph, directed=True, indices=n)[:n]
         slack = floor * (n + 1)  # the floors' largest possible sum
         return np.where(np.isfinite(dist), np.maximum(dist - slack, 0.0), np.inf)
+
+
+_CHUNK = 16_384  # expanded states per numpy pass of _RejectionCounter.add (26 successors each)
+
+
+class _RejectionCounter:
+    """The successors the searches of one plan turned down from the states they expanded,
+    into ``counts`` (BODY_REJECTIONS names), each (state, move) pair once, as the loop met
+    it: a successor it could not enter (``entry`` inf) under the rule that makes it
+    untraversable (``region`` on the lattice's border, else ``Traversability.reasons``), and
+    a traversable one whose heuristic is inf (the bound proves it cut off from the goal) as
+    ``dead_end``. Vectorised: a few numpy calls per ``_CHUNK`` expansions, the rules
+    evaluated once per distinct refused state, in ``finish``."""
+
+    def __init__(
+        self,
+        lat: Lattice,
+        trav: Traversability,
+        entry: np.ndarray,
+        offsets: np.ndarray,
+        counts: dict,
+    ) -> None:
+        self.lat, self.trav, self.entry = lat, trav, entry
+        self.offsets, self.counts = offsets, counts
+        self.refused: list[np.ndarray] = []
+
+    def add(self, h: np.ndarray, expanded: list[int]) -> None:
+        """The successors of the ``expanded`` states of one search with heuristic ``h``."""
+        plane = self.lat.shape[1] * self.lat.shape[2]
+        ids = np.asarray(expanded, dtype=np.int64)
+        # dead ends: h gathered per successor; or, for a search with more successors than a
+        # quarter of the lattice, the lattice's dead ends found first (often none at all)
+        dead, any_dead = None, True
+        if 4 * len(ids) * len(MOVES) > len(h):
+            dead = np.isinf(h) & np.isfinite(self.entry)
+            any_dead = bool(dead.any())
+        for a in range(0, len(ids), _CHUNK):
+            e = ids[a : a + _CHUNK]
+            t = (e[:, None] + self.offsets[e // plane]).ravel()
+            refused = self.entry[t] == np.inf
+            if dead is None:
+                self.counts["dead_end"] += int(np.count_nonzero(~refused & (h[t] == np.inf)))
+            elif any_dead:
+                self.counts["dead_end"] += int(np.count_nonzero(dead[t]))
+            self.refused.append(t[refused])
+
+    def finish(self) -> dict:
+        """Classify the refused successors into ``counts`` (once; later calls add nothing)."""
+        refused, self.refused = self.refused, []
+        refused = np.concatenate(refused) if refused else np.zeros(0, np.int64)
+        if len(refused) == 0:
+            return self.counts
+        _, ny, nx = self.lat.shape
+        states, back = np.unique(refused, return_inverse=True)
+        i, j, _ = self.lat.ijk(states)
+        code = np.full(len(states), BODY_REJECTIONS.index("region"), dtype=np.int64)
+        inner = (i > 0) & (i < nx - 1) & (j > 0) & (j < ny - 1)
+        poses = self.lat.poses(states[inner])
+        why = self.trav.reasons(poses[:, 0], poses[:, 1], poses[:, 2])
+        # the lattice's cost (strided map views) and ``reasons`` (value_at) agree to
+        # rounding: a state exactly at a threshold could fall on the other side; its
+        # bilinear foot cost is the likeliest
+        why[why < 0] = BODY_REJECTIONS.index("cost")
+        code[inner] = why
+        n = np.bincount(code[back.ravel()], minlength=len(BODY_REJECTIONS))
+        for name, k in zip(BODY_REJECTIONS, n.tolist(), strict=True):
+            self.counts[name] += k
+        return self.counts

@@ -3,12 +3,25 @@
 from __future__ import annotations
 
 from abc import ABC, abstractmethod
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
 from quadnav.maps.terrain import TerrainMaps
 from quadnav.world.world import Pose2, Region
+
+# Why a body planner turned candidates down (``BodyPath.rejections``, the row's
+# ``body_rejections``): each candidate counted once, under the first rule that refused it.
+BODY_REJECTIONS = (
+    "region",  # beyond the world: the A* lattice's border, or a foot or torso point off the map
+    "unknown",  # a foot over unknown (NaN) cost or height, or a torso point over unknown height
+    "cost",  # a foot's cost above cost_threshold
+    "height_spread",  # the feet's heights spread more than max_height_spread_m
+    "reach",  # a limb off its nominal height by more than max_leg_offset_m (the reach test)
+    "body_clearance",  # the ground under the torso above body_clearance_m: torso collision
+    "dead_end",  # A*: the heuristic's bound proves it cut off from the goal (the start: 1)
+    "budget",  # 1 when the search ran out of expansions or time (the end of the search)
+)
 
 
 @dataclass(frozen=True, eq=False)
@@ -19,6 +32,8 @@ class BodyPath:
     cost: float
     expansions: int
     search_s: float
+    # candidates the planner turned down, per rule (BODY_REJECTIONS)
+    rejections: dict = field(default_factory=dict)
 
     @property
     def length_m(self) -> float:
@@ -35,7 +50,8 @@ class BodyPlanner(ABC):
     the ``start`` and ``goal`` poses, and returns a BodyPath. Raises ``StageFailure`` with
     status ``invalid_start`` or ``invalid_goal`` when a pose's feet are untraversable, and
     ``no_body_path`` when the search ends without reaching the goal (budget spent or space
-    exhausted), with ``hl_search_s`` and ``hl_expansions`` in its metrics.
+    exhausted), with ``hl_search_s``, ``hl_expansions`` and ``body_rejections`` (the
+    BodyPath's ``rejections`` so far) in its metrics.
     """
 
     @abstractmethod

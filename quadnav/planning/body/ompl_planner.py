@@ -10,6 +10,12 @@ stops at its first solution; RRTstar, PRMstar and BITstar optimise it for the wh
 limit. The solution is simplified, interpolated to about ``reference_step_m`` between
 states, and its cost reported with ``traversability.path_cost``, the A*'s own measure.
 
+The validity checker counts the states it refuses by the rule that refuses them
+(``Traversability.cost_one``'s ``counts``: region, unknown, cost, height_spread, reach,
+body_clearance; ``BodyPath.rejections``), and ``budget`` is 1 when the time limit ran out
+without an exact solution. OMPL also calls the checker on states it made itself (motion
+checks, the simplifier): every refusal counts.
+
 Sampling is seeded with ``seed`` (``ompl.util.RNG.setSeed`` before every plan), so a plan
 is reproducible.
 """
@@ -24,7 +30,7 @@ import numpy as np
 
 from quadnav.errors import ConfigError, StageFailure
 from quadnav.maps.terrain import TerrainMaps
-from quadnav.planning.body.base import BodyPath, BodyPlanner
+from quadnav.planning.body.base import BODY_REJECTIONS, BodyPath, BodyPlanner
 from quadnav.planning.body.traversability import (
     StateCostConfig,
     Traversability,
@@ -104,10 +110,12 @@ class OmplBodyPlanner(BodyPlanner):
         ss = og.SimpleSetup(space)
         cost_one = trav.cost_one
         n_checks = [0]
+        # the states the validity checker refused, per rule (cost_one counts them)
+        rejected = dict.fromkeys(BODY_REJECTIONS, 0)
 
         def valid(state) -> bool:
             n_checks[0] += 1
-            return cost_one(state.getX(), state.getY(), state.getYaw()) < math.inf
+            return cost_one(state.getX(), state.getY(), state.getYaw(), rejected) < math.inf
 
         ss.setStateValidityChecker(valid)
         si = ss.getSpaceInformation()
@@ -125,12 +133,14 @@ class OmplBodyPlanner(BodyPlanner):
         ss.setPlanner(getattr(og, cfg.planner)(si))
         solved = ss.solve(cfg.time_limit_s)
         if not (solved and ss.haveExactSolutionPath()):
+            rejected["budget"] += 1  # the time limit ran out without an exact solution
             raise StageFailure(
                 "no_body_path",
                 f"OMPL {cfg.planner} found no exact body path within time_limit_s="
                 f"{cfg.time_limit_s} ({n_checks[0]} validity checks)",
                 hl_search_s=time.perf_counter() - t0,
                 hl_expansions=n_checks[0],
+                body_rejections=dict(rejected),
             )
         if cfg.simplify:
             ss.simplifySolution(float(cfg.simplify_time_s))
@@ -140,15 +150,18 @@ class OmplBodyPlanner(BodyPlanner):
         poses[:, 2] = wrap_angle(poses[:, 2])
         cost = path_cost(trav, poses, cfg.w_g, cfg.step_weight, cfg.metric)
         if not math.isfinite(cost):
-            # states between the checked ones can still fail: say so rather than hand on a bad path
+            # states between the checked ones can still fail: say so rather than hand on a bad
+            # path (its untraversable states counted, by rule, with the checker's)
+            trav.count_reasons(poses[:, 0], poses[:, 1], poses[:, 2], rejected)
             raise StageFailure(
                 "no_body_path",
                 "OMPL's interpolated path has an untraversable state; lower check_resolution_m",
                 hl_search_s=time.perf_counter() - t0,
                 hl_expansions=n_checks[0],
+                body_rejections=dict(rejected),
             )
         # "expansions" of a sampling planner: its validity checks (its unit of search work)
-        return BodyPath(poses, cost, n_checks[0], time.perf_counter() - t0)
+        return BodyPath(poses, cost, n_checks[0], time.perf_counter() - t0, dict(rejected))
 
     def _objective(self, ob, si, trav: Traversability):
         cfg = self.cfg

@@ -58,6 +58,7 @@ from quadnav.errors import ConfigError, InputError, StageFailure
 from quadnav.maps.grid_map import GridMap
 from quadnav.maps.lattice_sampler import LatticeSampler, nan_outside
 from quadnav.maps.terrain import TerrainMaps
+from quadnav.planning.body.base import BODY_REJECTIONS
 
 
 def wrap_angle(a):
@@ -230,17 +231,23 @@ class Traversability:
     def needs_height(self) -> bool:
         return self._relief_on or self.max_spread is not None
 
-    def _relief(self, z: list, body_z: list | None = None) -> tuple[np.ndarray, np.ndarray]:
+    def _relief(
+        self, z: list, body_z: list | None = None, rules: dict | None = None
+    ) -> tuple[np.ndarray, np.ndarray]:
         """(untraversable, extra cost) of states whose four foot heights are the arrays
         ``z`` (limb order; NaN: untraversable) and, with ``body_clearance_m``, whose ground
-        under the torso points is ``body_z`` (see the module docstring)."""
+        under the torso points is ``body_z`` (see the module docstring). ``rules``, when
+        given, receives each rule's own mask under its BODY_REJECTIONS name."""
         gx = _dot(self._fit[1], z)
         gy = _dot(self._fit[2], z)
         bad = np.zeros(np.shape(z[0]), dtype=bool)
         extra = np.zeros(np.shape(z[0]))
         if self.max_spread is not None:
             spread = _combine(np.maximum, z) - _combine(np.minimum, z)
-            bad |= ~(spread <= self.max_spread)
+            rule = ~(spread <= self.max_spread)
+            bad |= rule
+            if rules is not None:
+                rules["height_spread"] = rule
         if self.max_offset is not None:
             # the torso follows the plane up to the crawl's tilt; the rest of the tilt, and
             # the plane's twist, is what the limbs take up in height (mid-band torso)
@@ -250,7 +257,10 @@ class Traversability:
             ux, uy = follow * gx, follow * gy
             dz = [zi - ux * bx - uy * by for zi, (bx, by) in zip(z, self._base_list, strict=True)]
             need = 0.5 * (_combine(np.maximum, dz) - _combine(np.minimum, dz))
-            bad |= ~(need <= self.max_offset)  # NaN compares False
+            rule = ~(need <= self.max_offset)  # NaN compares False
+            bad |= rule
+            if rules is not None:
+                rules["reach"] = rule
             if self.w_rough > 0:
                 extra += (self.w_rough / self.max_offset) * need
         if self.w_side > 0:
@@ -259,7 +269,10 @@ class Traversability:
             rise = _combine(
                 np.maximum, [hb - _dot(w, z) for hb, w in zip(body_z, self._under, strict=True)]
             )
-            bad |= ~(rise <= self.clearance)
+            rule = ~(rise <= self.clearance)
+            bad |= rule
+            if rules is not None:
+                rules["body_clearance"] = rule
         return bad, extra
 
     # ---- vectorised -----------------------------------------------------------------------
@@ -298,6 +311,46 @@ class Traversability:
             bad |= rb
             total = total + extra
         return np.where(bad, np.inf, total)
+
+    def reasons(self, x, y, yaw) -> np.ndarray:
+        """Why each state is untraversable: an index into ``BODY_REJECTIONS`` (the first rule
+        that refuses it, in that order: region (a point off the map), unknown, cost,
+        height_spread, reach, body_clearance), -1 for a traversable state. The rules are
+        ``cost``'s, on arrays of any shape; the planners call it on the few states they
+        turned down, after the search."""
+        fx, fy = self.feet(x, y, yaw)
+        foot_cost = self.cost_map.value_at(fx, fy, outside=np.nan)
+        off = ~self.cost_map.contains(fx, fy).all(axis=-1)
+        unknown = np.isnan(foot_cost).any(axis=-1)
+        code = np.full(unknown.shape, -1, dtype=np.int64)
+        found = [("cost", ~np.all(foot_cost <= self.cost_threshold, axis=-1))]
+        if self.needs_height:
+            hz = self._heights(fx, fy)
+            off |= ~self.height_map.contains(fx, fy).all(axis=-1)
+            unknown |= np.isnan(hz).any(axis=-1)
+            body_z = None
+            if self.clearance is not None:
+                bx, by = self._rotate(self.body_pts, x, y, yaw)
+                zb = self._heights(bx, by)
+                off |= ~self.height_map.contains(bx, by).all(axis=-1)
+                unknown |= np.isnan(zb).any(axis=-1)
+                body_z = [zb[..., p] for p in range(zb.shape[-1])]
+            rules: dict = {}
+            self._relief([hz[..., i] for i in range(4)], body_z, rules)
+            found += [(name, rules[name]) for name in BODY_REJECTIONS if name in rules]
+        # the last assignment wins: write the rules in reverse order of precedence
+        for name, mask in [("region", off), ("unknown", unknown), *found][::-1]:
+            code[mask] = BODY_REJECTIONS.index(name)
+        return code
+
+    def count_reasons(self, x, y, yaw, counts: dict) -> dict:
+        """Add to ``counts`` (BODY_REJECTIONS names) one per untraversable state of the
+        arrays ``x, y, yaw``, under its ``reasons``; returns ``counts``."""
+        code = self.reasons(x, y, yaw).ravel()
+        n = np.bincount(code[code >= 0], minlength=len(BODY_REJECTIONS))
+        for name, k in zip(BODY_REJECTIONS, n.tolist(), strict=True):
+            counts[name] = counts.get(name, 0) + k
+        return counts
 
     def yaw_symmetry(self, n_yaw: int) -> int:
         """The largest ``s`` of 4 and 2 that divides ``n_yaw`` such that turning the four
@@ -507,8 +560,12 @@ class Traversability:
             )
         return self._lists
 
-    def cost_one(self, x: float, y: float, yaw: float) -> float:
-        """``cost`` for one state, in plain Python (the OMPL callbacks call it per state)."""
+    def cost_one(self, x: float, y: float, yaw: float, counts: dict | None = None) -> float:
+        """``cost`` for one state, in plain Python (the OMPL callbacks call it per state).
+
+        ``counts``, when given, gets one added under the BODY_REJECTIONS name of the rule
+        that refuses an untraversable state (``reasons``' order); a traversable state costs
+        nothing extra."""
         if self._lists is None:
             self._scalar_lists()
         c, s = math.cos(yaw), math.sin(yaw)
@@ -518,12 +575,21 @@ class Traversability:
             px, py = x + c * bx - s * by, y + s * bx + c * by
             v = self._bilinear_one(px, py)
             if not v <= self.cost_threshold:  # NaN, outside or too costly
+                if counts is not None:
+                    counts[self._foot_reason(x, y, c, s)] += 1
                 return math.inf
             total += v
             zs.append(self._height_one(px, py))
         if not (self._relief_on or self.max_spread is not None):
             return total
+        z_sum = zs[0] + zs[1] + zs[2] + zs[3]
+        if z_sum != z_sum:  # a foot over unknown height (max and min below would skip a NaN)
+            if counts is not None:
+                counts[self._height_reason(self._base_list, x, y, c, s)] += 1
+            return math.inf
         if self.max_spread is not None and not max(zs) - min(zs) <= self.max_spread:
+            if counts is not None:
+                counts["height_spread"] += 1
             return math.inf
         fit = self._fit
         gx = sum(w * z for w, z in zip(fit[1], zs, strict=True))
@@ -535,6 +601,8 @@ class Traversability:
             dz = [z - ux * bx - uy * by for z, (bx, by) in zip(zs, self._base_list, strict=True)]
             need = 0.5 * (max(dz) - min(dz))
             if not need <= self.max_offset:  # NaN compares False
+                if counts is not None:
+                    counts["reach"] += 1
                 return math.inf
             total += (self.w_rough / self.max_offset) * need
         total += self.w_side * gy * gy
@@ -543,8 +611,45 @@ class Traversability:
                 z = self._height_one(x + c * bx - s * by, y + s * bx + c * by)
                 plane = sum(wi * zi for wi, zi in zip(w, zs, strict=True))
                 if not z - plane <= self.clearance:
+                    if counts is not None:  # (a torso point over unknown height: unknown)
+                        why = "body_clearance"
+                        if z != z:
+                            why = self._height_reason(self._body_list, x, y, c, s)
+                        counts[why] += 1
                     return math.inf
         return total
+
+    def _foot_reason(self, x: float, y: float, c: float, s: float) -> str:
+        """Why ``cost_one`` refused a foot of the state: ``region`` when a foot is off the
+        maps, else ``unknown`` when one is over NaN cost or height, else ``cost``
+        (``cost_one`` stops at the first foot it refuses; ``reasons`` ranks in this order)."""
+        why = "cost"
+        height = self.needs_height
+        for bx, by in self._base_list:
+            px, py = x + c * bx - s * by, y + s * bx + c * by
+            if self._off(self._cost_frame, px, py) or (
+                height and self._off(self._height_frame, px, py)
+            ):
+                return "region"
+            v = self._bilinear_one(px, py)
+            z = self._height_one(px, py) if height else 0.0
+            if v != v or z != z:
+                why = "unknown"
+        return why
+
+    def _height_reason(self, pts: list, x: float, y: float, c: float, s: float) -> str:
+        """``region`` when one of the body-frame points ``pts`` of the state is off the
+        height map, else ``unknown`` (one of them is over NaN height)."""
+        for bx, by in pts:
+            if self._off(self._height_frame, x + c * bx - s * by, y + s * bx + c * by):
+                return "region"
+        return "unknown"
+
+    @staticmethod
+    def _off(frame: tuple, px: float, py: float) -> bool:
+        """Whether (px, py) lies off the grid of ``frame`` (``_frame``'s tuple)."""
+        xlo, xhi, ylo, yhi = frame[5:]
+        return not (xlo <= px <= xhi and ylo <= py <= yhi)
 
     @staticmethod
     def _frame(grid) -> tuple[float, float, float, int, int, float, float, float, float]:
@@ -634,6 +739,7 @@ class Traversability:
                     f"{self.why_untraversable(*pose)}",
                     hl_search_s=time.perf_counter() - t0,
                     hl_expansions=0,
+                    body_rejections=self.count_reasons(*pose, dict.fromkeys(BODY_REJECTIONS, 0)),
                 )
         return end_cost
 
