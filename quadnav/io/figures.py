@@ -299,9 +299,14 @@ def reasons_figure(table, path: str | Path) -> Path:
             values.append(v)
             label = f"{r['world']} / {r['planner']}" if several else str(r["world"])
             ax.bar(x + (i - (len(rows) - 1) / 2) * width, v, width, label=label)
-        positive = np.concatenate(values)[np.concatenate(values) > 0] if values else []
+        every = np.concatenate(values) if values else np.zeros(0)
+        positive = every[every > 0]
         if len(positive) and positive.max() > 100 * positive.min():
             ax.set_yscale("log")
+        elif not len(positive):  # nothing to draw: say why rather than show an empty axis
+            ax.set_ylim(0, 1)
+            none = "no run has these counts" if rows["counted"].sum() == 0 else "all 0"
+            ax.text(0.5, 0.5, none, ha="center", va="center", transform=ax.transAxes)
         ax.set_xticks(x, reasons, rotation=30, ha="right")
         ax.set_ylabel(f"{REASON_UNITS.get(stage, 'count')}, summed")
         ax.set_title(STAGES[stage][0].split(":")[0] + f" ({STAGES[stage][1]})")

@@ -196,3 +196,18 @@ def test_tick_failures_from_the_row_columns_are_exact():
         }
     assert tick_failures({"ik_failures": None}) is None  # the crawl never ran
     assert tick_failures({**walked(margin=0.0)})["unstable"] == 1
+
+
+def test_rows_without_counts_are_counted_as_none(tmp_path):
+    """Rows from before the counts (or of runs that never got that far): counted 0, the
+    sums 0, and the chart says so rather than failing."""
+    d = tmp_path / "old"
+    write_result(d / "a", row("fractal", 0, **walked(env_s=0.03)))
+    write_result(d / "b", row("fractal", 1, status="no_body_path", failed_stage="body"))
+    assert main([str(d), "--reasons"]) == 0
+    table = pd.read_csv(d / "reasons.csv")
+    body_row = pick(table, "fractal", "body", "astar")
+    assert (body_row.runs, body_row.failures, body_row.counted, body_row.unknown) == (2, 1, 0, 0)
+    crawl = pick(table, "fractal", "crawl", "crawl")
+    assert (crawl.counted, crawl.env_collision) == (1, 3)  # 0.03 s at the row's 0.01 s ticks
+    assert (d / "reasons.png").stat().st_size > 10_000
