@@ -548,9 +548,8 @@ def _write_motion(trace: TraceWriter, state, inputs: _Inputs) -> None:
         rel_rows = None if rel is None else rel.tolist()
         torso_rows, q_rows = torsos[chunk].tolist(), qs[chunk].tolist()
         feet_rows, stance_rows = feet[chunk].tolist(), stance[chunk].tolist()
-        for j, k in enumerate(chunk.tolist()):
-            t = float(times[k])
-            ns = to_ns(t)
+        stamps = np.maximum(np.rint(np.asarray(times)[chunk] * NS), 0).astype(np.int64)  # to_ns
+        for j, (k, ns) in enumerate(zip(chunk.tolist(), stamps.tolist(), strict=True)):
             ts = Timestamp(ns // NS, ns % NS)
             link_rel = None if rel is None else rel_rows[j]
             trace.write_ns(T.TF, ns, _transforms(ts, torso_rows[j], link_rel, links))
@@ -559,19 +558,27 @@ def _write_motion(trace: TraceWriter, state, inputs: _Inputs) -> None:
             ]
             trace.write_ns(T.JOINT_STATES, ns, JointStates(timestamp=ts, joints=joints))
             trace.write_ns(T.FEET, ns, _feet_update(ts, feet_rows[j], stance_rows[j]))
-            trace.write_ns(T.METRICS, ns, _metrics(t, k, motion))
+            trace.write_ns(T.METRICS, ns, _metrics(ns, k, motion, stance_rows[j]))
 
 
 def _transforms(
     ts: Timestamp, torso: list, rel: list | None, links: tuple[str, ...]
 ) -> FrameTransforms:
-    """world -> base_link -> every link at ``ts``; ``rel``: the links' poses in the torso frame.
+    """/tf at ``ts``: world -> base_link -> every link (``rel``: their poses in the torso frame)."""
+    return FrameTransforms(
+        transforms=_link_transforms(ts, torso, rel, links, T.WORLD_FRAME, T.BASE_FRAME)
+    )
+
+
+def _link_transforms(
+    ts: Timestamp, torso: list, rel: list | None, links: tuple[str, ...], world: str, base: str
+) -> list[FrameTransform]:
+    """``world`` -> ``base`` (the torso) -> ``links[1:]`` (``links[0]`` is the torso itself).
 
     The hot loop of a trace (three messages per link per tick), so written out inline.
     """
-    out = [_transform(ts, T.WORLD_FRAME, T.BASE_FRAME, torso[:3], torso[3:7])]
+    out = [_transform(ts, world, base, torso[:3], torso[3:7])]
     if rel is not None:
-        base = T.BASE_FRAME
         out += [
             FrameTransform(
                 timestamp=ts,
@@ -580,9 +587,9 @@ def _transforms(
                 translation=Vector3(x=p[0], y=p[1], z=p[2]),
                 rotation=Quaternion(x=p[3], y=p[4], z=p[5], w=p[6]),
             )
-            for name, p in zip(links[1:], rel[1:], strict=False)  # links[0] is the torso itself
+            for name, p in zip(links[1:], rel[1:], strict=False)
         ]
-    return FrameTransforms(transforms=out)
+    return out
 
 
 def _transform(ts: Timestamp, parent: str, child: str, p, q) -> FrameTransform:
@@ -616,17 +623,18 @@ def _feet_update(ts: Timestamp, feet: list, stance: list) -> SceneUpdate:
     return SceneUpdate(entities=[feet_entity])
 
 
-def _metrics(t: float, k: int, motion) -> dict:
+def _metrics(ns: int, k: int, motion, stance: list[bool]) -> dict:
+    """Message ``k`` of /metrics, at ``ns`` (``stance``: the tick's, as bools)."""
     margin = float(motion.stability_margin[k])
     return {
-        "timestamp": json_stamp(t),
+        "timestamp": {"sec": ns // NS, "nsec": ns % NS},
         "tick": k,
         "step": int(motion.step_index[k]),
         "ik_ok": bool(motion.ik_ok[k]),
         "self_collision": bool(motion.self_collision[k]),
         "env_collision": bool(motion.env_collision[k]),
         "stability_margin": margin if np.isfinite(margin) else None,
-        "stance": [bool(s) for s in motion.stance[k]],
+        "stance": stance,
     }
 
 
@@ -671,7 +679,7 @@ def _write_sim(trace: TraceWriter, state, inputs: _Inputs) -> None:
     feet = np.asarray(rec["feet"], dtype=float)[idx]
     contacts = np.asarray(rec["contacts"], dtype=bool)[idx]
     force = np.asarray(rec["contact_force"], dtype=float)[idx]
-    base = T.SIM_BASE_FRAME
+    sim_links = tuple(T.SIM_PREFIX + name for name in links)
     for first in range(0, len(idx), _FK_CHUNK):
         chunk = slice(first, first + _FK_CHUNK)
         rel = (
@@ -679,19 +687,21 @@ def _write_sim(trace: TraceWriter, state, inputs: _Inputs) -> None:
             if robot is not None and len(links) > 1
             else None
         )
+        rel_rows = None if rel is None else rel.tolist()
+        torso_rows = torso[chunk].tolist()
         for j, k in enumerate(idx[chunk]):
             i = first + j
             t = float(t_all[k])
             ts = stamp(t)
-            tf = [
-                _transform(ts, T.WORLD_FRAME, T.SIM_WORLD_FRAME, (0, 0, 0), IDENTITY_Q),
-                _transform(ts, T.SIM_WORLD_FRAME, base, torso[i, :3], torso[i, 3:7]),
-            ]
-            if rel is not None:  # links[0] is the torso: sim/base_link itself
-                tf += [
-                    _transform(ts, base, T.SIM_PREFIX + name, p[:3], p[3:7])
-                    for name, p in zip(links[1:], rel[j, 1:], strict=False)
-                ]
+            tf = [_transform(ts, T.WORLD_FRAME, T.SIM_WORLD_FRAME, (0, 0, 0), IDENTITY_Q)]
+            tf += _link_transforms(  # sim/world -> sim/base_link -> sim/<link>
+                ts,
+                torso_rows[j],
+                None if rel_rows is None else rel_rows[j],
+                sim_links,
+                T.SIM_WORLD_FRAME,
+                T.SIM_BASE_FRAME,
+            )
             trace.write(T.SIM_TF, t, FrameTransforms(transforms=tf))
             trace.write(T.SIM_CONTACTS, t, _contacts_update(t, feet[i], contacts[i], force[i]))
             trace.write(T.SIM_METRICS, t, _sim_metrics(t, i, int(k), metrics))
