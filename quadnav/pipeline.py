@@ -215,6 +215,7 @@ def _run_stage(
             hl_expansions=path.expansions,
             path_length_m=path.length_m,
             body_path_cost=path.cost,
+            body_rejections=dict(getattr(path, "rejections", {})),
         )
     elif stage == "steps":
         world, robot = state.world, state.robot
@@ -334,6 +335,13 @@ def motion_metrics(motion: Motion, goal, tolerance: float) -> dict[str, Any]:
         "goal_err_m": goal_err,
         "goal_reached": bool(goal_err <= tolerance),
         "n_ticks": motion.n_ticks,
+        # why ticks failed, in ticks (a tick can fail for more than one reason)
+        "tick_failures": {
+            "ik": int(np.count_nonzero(~motion.ik_ok)),
+            "self_collision": int(np.count_nonzero(motion.self_collision)),
+            "env_collision": int(np.count_nonzero(motion.env_collision)),
+            "unstable": int(np.count_nonzero(motion.stability_margin <= 0)),
+        },
     }
 
 

@@ -4,6 +4,7 @@
 gait:
   torso_rotation: fixed          # roll = pitch = 0, yaw = heading (the report)
   cspace_planner: none           # no configuration-space planner for colliding transitions
+  max_replans: 0                 # open loop: the plan is walked as planned
 planner:
   body:
     heuristic: report            # Algorithm 3 only, not the exact cost-to-go
@@ -13,3 +14,4 @@ planner:
     phase_correction: false      # desired footholds dL ahead of the mean of the feet
     heuristic: report            # Algorithm 7's distance to the goal
     h_step_cost: false           # ... with the plain heuristic weight
+    limb_clearance_m: null       # footholds are not checked against the limbs standing on them

@@ -387,7 +387,15 @@ class CrawlGait(Gait):
         pose = self._pose(spec)
         clearance = self._scaled(self.body_clearance, BODY_CLEARANCE, spec)
         uprights = self._uprights(robot, np.asarray(robot.nominal_q(), dtype=np.float64))
-        vrange = float(self.rotation.vertical_range or spec.vertical_range)
+        # the range circles' vertical profile: the model's sampled one, unless the config
+        # gives the ellipse's range (rotation.vertical_range), or the reach has none
+        vertical = getattr(robot.reach, "vertical", None)
+        if self.rotation.vertical_range:
+            vrange = float(self.rotation.vertical_range)
+        elif vertical is not None:
+            vrange = vertical
+        else:
+            vrange = float(spec.vertical_range)
         tilt = self.rotation.max_tilt if self.rotation.mode == "optimise" else 0.0
 
         def rotations(points: np.ndarray, limbs: np.ndarray, yaw: float) -> np.ndarray:

@@ -17,7 +17,7 @@ import numpy as np
 import shapely
 from shapely.geometry import MultiPoint, Point, Polygon
 
-from quadnav.robot.reach_model import effective_range_radius
+from quadnav.robot.reach_model import VerticalReach, effective_range_radius
 
 CIRCLE_SEGMENTS = 32  # quarter-circle segments of the range circles' polygons
 
@@ -86,7 +86,7 @@ def torso_target(
     range_radius: np.ndarray,
     margin: float = 0.0,
     vertical_offset: np.ndarray | None = None,
-    vertical_range: float | None = None,
+    vertical_range: float | VerticalReach | None = None,
 ) -> TorsoTarget:
     """The centroid of (support triangle shrunk by ``margin``) ∩ the five range circles.
 

@@ -53,6 +53,7 @@ RESULT_COLUMNS: tuple[str, ...] = (
     "self_collision_s",
     "env_collision_s",
     "min_stability_margin_m",
+    "tick_failures",
     "motion_duration_s",
     "cache_hits",
 )

@@ -7,15 +7,21 @@ walk was a stance shin against a face (``limb3_shin`` 2 cm into a box 0.15 m fro
 foot). So the step planner also asks, of each foothold it considers, whether the terrain
 around it stays below the limb that will stand there.
 
-What it asks against is sampled once per robot. The torso stands at its nominal pose over
-flat ground; each limb's foot is put, by IK, at its base-state position and at offsets
-from it that cover where the foot sits relative to the torso while it is planted (the
-torso moves past a planted foot by about a step length, and sideways into each support
-triangle). The limb's collision shapes, its foot excepted, are covered with surface points
-``spacing`` apart; only the lowest point over each ``spacing`` square of the ground is
-kept, over all the sampled postures. The result, per limb, is a small height field in the
-torso's heading frame, relative to the point under the foot: the terrain near a foothold
-must stay below it. A heading turn leaves heights unchanged, so one field serves every yaw.
+What it asks against is sampled once per robot. The torso stands over flat ground, level;
+each limb's foot is put, by IK, at its base-state position and at offsets from it that
+cover where the foot sits relative to the torso while it is planted (the torso moves past
+a planted foot by about a step length, and sideways into each support triangle). The
+limb's collision shapes, its foot excepted, are covered with surface points ``spacing``
+apart; only the lowest point over each ``spacing`` square of the ground is kept, over all
+the sampled postures. The result, per limb, is a small height field in the torso's
+heading frame, relative to the point under the foot: the terrain near a foothold must
+stay below it. A heading turn leaves heights unchanged, so one field serves every yaw.
+
+How high the torso stands over *this* foot matters too: on a terrace the crawl stands a
+foot 0.35 m below the others with the torso well above it, and that foot's thigh rides
+high. So the field is sampled at several torso heights, one per ``LEVELS`` offset of the
+foot above the plane of the feet (the torso stands its nominal height above that plane),
+and the step planner reads the level nearest each foothold's own offset.
 """
 
 from __future__ import annotations
@@ -35,32 +41,40 @@ SPACING = 0.02  # metres between surface points, and the ground squares they are
 # fractions of the step length (along the heading) and of the step length (across it)
 ALONG = (-0.75, 0.0, 0.75)
 ACROSS = (-0.5, 0.0, 0.5)
-# the underside is kept up to this fraction of the nominal torso height above the foot's
-# ground: higher up (robosimian's thigh at 0.44 m) a limb rides with the torso, whose height
-# the gait chooses for all four feet (over a terrace a foot's thigh stands well above it)
-TOP = 0.6
+# the foot's offsets above (+) the plane of the feet the field is sampled at, as fractions
+# of the nominal torso height (robosimian: -0.26, -0.13, 0, +0.13, +0.26 m)
+LEVELS = (-0.4, -0.2, 0.0, 0.2, 0.4)
+# the field stops this fraction of the nominal height below the torso: higher up are the
+# shoulder and hip, which the torso's own clearance from the terrain covers
+BELOW_TORSO = 0.15
 
 
 @dataclass(frozen=True, eq=False)
 class LimbUnderside:
-    """Per limb (index 0..3), the lowest points of its links in stance.
+    """Per limb (index 0..3) and level, the lowest points of its links in stance.
 
-    ``xy[i] (k, 2)``: horizontal offsets from the foot, in the torso's heading frame;
-    ``z[i] (k,)``: the height of the lowest link surface over that offset, above the ground
-    the foot stands on. Heights run from ``min_height`` (below it sit the ankle and the
-    foot's own sphere, which the cost map's edge keep-out already keeps off faces) to
-    ``max_height`` (above it the limb rides with the torso).
+    ``levels (L,)``: the foot's offset above the plane of the feet, metres, each a torso
+    height over the foot; ``xy[i][l] (k, 2)``: horizontal offsets from the foot, in the
+    torso's heading frame; ``z[i][l] (k,)``: the height of the lowest link surface over
+    that offset, above the ground the foot stands on. Heights start at ``min_height``:
+    below it sit the ankle and the foot's own sphere, which the cost map's edge keep-out
+    already keeps off faces.
     """
 
-    xy: tuple[np.ndarray, ...]
-    z: tuple[np.ndarray, ...]
+    levels: np.ndarray
+    xy: tuple[tuple[np.ndarray, ...], ...]
+    z: tuple[tuple[np.ndarray, ...], ...]
     min_height: float
-    max_height: float
 
-    def world_points(self, limb_index: int, foot: np.ndarray, yaw: np.ndarray):
-        """Where limb ``limb_index``'s underside lies for feet ``foot (n, 3)`` (ground
-        points) at headings ``yaw (n,)``: ``xy (n, k, 2)`` and ``z (n, k)``."""
-        u, h = self.xy[limb_index], self.z[limb_index]
+    def level_of(self, offset: np.ndarray) -> np.ndarray:
+        """The index of the level nearest each foot offset ``(n,)`` (m above the plane)."""
+        offset = np.asarray(offset, dtype=np.float64)
+        return np.abs(offset[:, None] - self.levels[None, :]).argmin(axis=1)
+
+    def world_points(self, limb_index: int, level: int, foot: np.ndarray, yaw: np.ndarray):
+        """Where limb ``limb_index``'s underside at ``level`` lies for feet ``foot (n, 3)``
+        (ground points) at headings ``yaw (n,)``: ``xy (n, k, 2)`` and ``z (n, k)``."""
+        u, h = self.xy[limb_index][level], self.z[limb_index][level]
         c, s = np.cos(yaw)[:, None], np.sin(yaw)[:, None]
         x = foot[:, 0, None] + c * u[None, :, 0] - s * u[None, :, 1]
         y = foot[:, 1, None] + s * u[None, :, 0] + c * u[None, :, 1]
@@ -84,13 +98,26 @@ def _surface_points(shape: Shape, spacing: float) -> np.ndarray:
     return np.asarray(vertices, dtype=np.float64)
 
 
+def _lowest_per_square(pts: np.ndarray, spacing: float) -> tuple[np.ndarray, np.ndarray]:
+    """``(xy (k, 2), z (k,))``: the lowest of ``pts (m, 3)`` over each ``spacing`` square."""
+    if len(pts) == 0:
+        return np.zeros((0, 2)), np.zeros(0)
+    cells = np.floor(pts[:, :2] / spacing).astype(np.int64)
+    # sort by cell, then by height, and keep each cell's first
+    order = np.lexsort((pts[:, 2], cells[:, 1], cells[:, 0]))
+    cells, pts = cells[order], pts[order]
+    first = np.ones(len(cells), dtype=bool)
+    first[1:] = np.any(cells[1:] != cells[:-1], axis=1)
+    return (cells[first] + 0.5) * spacing, pts[first, 2]
+
+
 def limb_underside(model: RobotModel, spacing: float = SPACING) -> LimbUnderside:
-    """Sample every limb's underside (see the module docstring); a few IK solves and FKs."""
+    """Sample every limb's underside (see the module docstring); some IK solves and FKs."""
     spec = model.spec
     base = np.asarray(spec.base_state, dtype=np.float64)
     dl = float(spec.step_length)
+    h0 = float(spec.nominal_height)
     offsets = np.array([(a * dl, b * dl) for a in ALONG for b in ACROSS])
-    torso = model.nominal_torso(0.0, 0.0, 0.0)
     # the points of every limb link's shapes, in their link frames (the foot left out)
     feet = {int(i) for i in model.foot_index}
     # each link's limb index 0..3 (-1: the torso and what is fixed to it)
@@ -105,36 +132,34 @@ def limb_underside(model: RobotModel, spacing: float = SPACING) -> LimbUnderside
             for p in (_surface_points(s, spacing),)
         ]
         local[k] = np.concatenate(pts)
-    rel: list[list[np.ndarray]] = [[] for _ in range(4)]
+    min_height = 2.0 * float(spec.foot_radius)
+    levels = np.array(LEVELS) * h0
+    xy_out: list[list[np.ndarray]] = [[] for _ in range(4)]
+    z_out: list[list[np.ndarray]] = [[] for _ in range(4)]
     q_seed = model.nominal_q()
-    for off in offsets:
-        targets = np.column_stack([base + off, np.zeros(4)])
-        result = model.ik(torso, targets, seed=q_seed)
-        if not result.ok:  # beyond this robot's reach: its stance never goes there
-            continue
-        mats = model.link_matrices(torso, result.q)
-        for k, pts in local.items():
-            li = limb_of[k]
-            world = pts @ mats[k, :3, :3].T + mats[k, :3, 3]
-            foot = targets[li]
-            rel[li].append(world - foot)
-    foot_r = float(spec.foot_radius)
-    min_height = 2.0 * foot_r
-    max_height = TOP * float(spec.nominal_height)
-    xy_out, z_out = [], []
-    for li in range(4):
-        if not rel[li]:
-            xy_out.append(np.zeros((0, 2)))
-            z_out.append(np.zeros(0))
-            continue
-        pts = np.concatenate(rel[li])
-        pts = pts[(pts[:, 2] >= min_height) & (pts[:, 2] <= max_height)]
-        cells = np.floor(pts[:, :2] / spacing).astype(np.int64)
-        # the lowest point per ground square: sort by cell, then by height, keep each first
-        order = np.lexsort((pts[:, 2], cells[:, 1], cells[:, 0]))
-        cells, pts = cells[order], pts[order]
-        first = np.ones(len(cells), dtype=bool)
-        first[1:] = np.any(cells[1:] != cells[:-1], axis=1)
-        xy_out.append((cells[first] + 0.5) * spacing)
-        z_out.append(pts[first, 2])
-    return LimbUnderside(tuple(xy_out), tuple(z_out), min_height, max_height)
+    for level in levels:
+        height = h0 - level  # a foot `level` above the plane: the torso that much nearer it
+        torso = np.array([0.0, 0.0, height, 0.0, 0.0, 0.0, 1.0])
+        rel: list[list[np.ndarray]] = [[] for _ in range(4)]
+        for off in offsets:
+            targets = np.column_stack([base + off, np.zeros(4)])
+            result = model.ik(torso, targets, seed=q_seed)
+            if not result.ok:  # beyond this robot's reach: its stance never goes there
+                continue
+            mats = model.link_matrices(torso, result.q)
+            for k, pts in local.items():
+                li = limb_of[k]
+                rel[li].append(pts @ mats[k, :3, :3].T + mats[k, :3, 3] - targets[li])
+        top = height - BELOW_TORSO * h0
+        for li in range(4):
+            pts = np.concatenate(rel[li]) if rel[li] else np.zeros((0, 3))
+            pts = pts[(pts[:, 2] >= min_height) & (pts[:, 2] <= top)]
+            xy, z = _lowest_per_square(pts, spacing)
+            xy_out[li].append(xy)
+            z_out[li].append(z)
+    return LimbUnderside(
+        levels,
+        tuple(tuple(x) for x in xy_out),
+        tuple(tuple(z) for z in z_out),
+        min_height,
+    )

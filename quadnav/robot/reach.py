@@ -31,6 +31,7 @@ import numpy as np
 from scipy.spatial.distance import cdist
 
 from quadnav.robot.limb_underside import limb_underside
+from quadnav.robot.reach_model import VerticalReach
 from quadnav.robot.spec import Reach
 
 if TYPE_CHECKING:
@@ -38,11 +39,18 @@ if TYPE_CHECKING:
 
 log = logging.getLogger(__name__)
 
-VERSION = 2  # bump when the sampling changes, to invalidate cached files
+VERSION = 3  # bump when the sampling changes, to invalidate cached files
 N_DIRECTIONS = 24
 STEP = 0.02  # metres between samples along a direction
 CHUNK = 5  # samples per direction solved in one batch
 HEIGHT_SPREAD = 0.075  # fraction of the nominal torso height above and below it (5 cm: robosimian)
+# the vertical profile's foot offsets, as fractions of the nominal height (+: foot above its
+# nominal place, i.e. the torso that much lower): robosimian -0.39 .. +0.46 m every 6.5 cm,
+# sampled coarser than the flat-ground reach (fewer directions, longer steps): it is 14
+# heights, and a fresh machine samples each robot once (robosimian: 3 s)
+VERTICAL = np.arange(-6, 8) / 10.0
+VERTICAL_DIRECTIONS = 8
+VERTICAL_STEP = 0.03
 _MEMORY: dict[str, Reach] = {}
 
 
@@ -67,6 +75,8 @@ def compute_reach(model: RobotModel) -> Reach:
                     foot_radius=reach.foot_radius,
                     range_radius=reach.range_radius,
                     directional=reach.extras["directional"],
+                    vertical_dz=reach.vertical.dz,
+                    vertical_ratio=reach.vertical.ratio,
                 )
                 tmp.replace(path)
             except OSError as exc:  # a read-only home must not stop a run
@@ -85,6 +95,7 @@ def _load(path: Path) -> Reach | None:
                 data["foot_radius"],
                 data["range_radius"],
                 {"directional": data["directional"], "cached": str(path)},
+                vertical=VerticalReach(data["vertical_dz"], data["vertical_ratio"]),
             )
     except (OSError, KeyError, ValueError) as exc:
         log.warning("ignoring unreadable reach cache %s: %s", path, exc)
@@ -143,6 +154,7 @@ def sample_reach(model: RobotModel) -> Reach:
         r0 = radii[-1]
     range_radius = directional[0].min(axis=0)
     foot_radius = directional.min(axis=(0, 1))
+    vertical = _vertical_profile(model, float(range_radius.min()))
     allpts = np.concatenate(samples)  # (m, 4, 2), NaN where unreachable
     pair = np.zeros((4, 4, 2))
     floor = 2 * model.spec.foot_radius
@@ -152,4 +164,28 @@ def sample_reach(model: RobotModel) -> Reach:
             if i != j:
                 d = cdist(pi, allpts[~np.isnan(allpts[:, j, 0]), j])
                 pair[i, j] = (max(float(d.min()), floor), float(d.max()))
-    return Reach(pair, foot_radius, range_radius, {"directional": directional})
+    return Reach(pair, foot_radius, range_radius, {"directional": directional}, vertical=vertical)
+
+
+def _vertical_profile(model: RobotModel, flat_radius: float) -> VerticalReach:
+    """``Reach.vertical``: at each foot offset ``VERTICAL * nominal_height``, how far the
+    torso may wander from the feet's nominal places (the least radius over limbs and
+    directions, every sample up to it solved), over ``flat_radius``."""
+    h0 = model.spec.nominal_height
+    dz = VERTICAL * h0
+    angles = np.linspace(0, 2 * np.pi, VERTICAL_DIRECTIONS, endpoint=False)
+    dirs = np.column_stack([np.cos(angles), np.sin(angles)])
+    ratio = np.zeros(len(dz))
+    for k, offset in enumerate(dz):
+        height = h0 - offset  # a foot dz above its nominal place: the torso dz lower
+        ok, _ = _solve_grid(model, height, np.zeros((1, 2)))
+        if not ok.all():  # the base state itself is out of reach at this height
+            continue
+        radius, alive = 0.0, True
+        while alive and radius < 3.0:
+            step = radius + VERTICAL_STEP
+            ok, _ = _solve_grid(model, height, dirs * step)
+            alive = bool(ok.all())
+            radius = step if alive else radius
+        ratio[k] = radius / max(flat_radius, 1e-9)
+    return VerticalReach(dz, ratio)

@@ -4,14 +4,14 @@
 so on rough terrain a foot that sits well above or below its nominal place is still said
 to be in range. Two models fix that, both used by the gait and the step planner:
 
-- ``effective_range_radius``: a pure function of plain arrays. The range circle of a foot
-  ``dz`` above (+) or below (-) its nominal place (the torso's height minus the nominal
-  height) shrinks as an ellipse whose vertical semi-axis is the robot's ``vertical_range``:
-  ``r * sqrt(1 - (dz / vertical_range)^2)``, 0 beyond. This is the same ellipsoid the
-  torso rotation's range model uses, and on robosimian (r 0.30 m, vertical range 0.25 m)
-  it stays inside the sampled radii for |dz| >= 0.15 m (0.18 m sampled 0.18-0.22 m at
-  0.2 m; 0 m against 0.14-0.20 m at 0.25 m), a little above them at 0.1 m (0.275 against
-  0.24-0.34 m): a cheap check that errs towards rejecting far off nominal.
+- ``effective_range_radius``: the range circle of a foot ``dz`` above (+) or below (-) its
+  nominal place (the torso's height minus the nominal height). By default it reads the
+  profile sampled from the model (``VerticalReach``, ``Reach.vertical``): on robosimian
+  0.34 m at +0.1 m, 0.20 m at +0.25 m, 0.14 m at -0.25 m (0.30 m at nominal). Given only a
+  number, the robot's ``vertical_range``, it is the ellipse
+  ``r * sqrt(1 - (dz / vertical_range)^2)``, 0 beyond, the torso rotation's range model,
+  which says 0 at 0.25 m either way: a step down 0.35 m from a terrace, lift-off and
+  landing served from one torso pose, was refused where the limbs can take it.
 - ``ReachBand`` / ``reach_band(model)``: each limb's band of distance, per direction,
   from its hip (the first joint's origin) to its wrist (the point the foot's orientation
   fixes: the foot link origin for a position-only limb), sampled once per robot with batched IK and
@@ -42,17 +42,38 @@ DISTANCE_STEP = 0.04  # ... in steps of this fraction (robosimian: 2.5 cm)
 _MEMORY: dict[str, ReachBand] = {}
 
 
+@dataclass(frozen=True, eq=False)
+class VerticalReach:
+    """The range circles' radius against a foot's vertical offset, sampled from the model
+    (``Reach.vertical``): ``ratio[i]`` is the radius at a foot ``dz[i]`` above (+) or below
+    its nominal place, as a fraction of the flat-ground radius, the least over limbs and
+    directions. Robosimian: 1.13 at +0.1 m (a bent leg reaches further out), 0.67 at
+    +0.25 m and 0.47 at -0.25 m, where the ellipse of a 0.25 m vertical range says 0."""
+
+    dz: np.ndarray  # (k,) increasing, metres
+    ratio: np.ndarray  # (k,)
+
+    def radius(self, range_radius: np.ndarray, vertical_offset: np.ndarray) -> np.ndarray:
+        r = np.interp(vertical_offset, self.dz, self.ratio, left=0.0, right=0.0)
+        return np.asarray(range_radius, dtype=np.float64) * r
+
+
 def effective_range_radius(
-    range_radius: np.ndarray, vertical_offset: np.ndarray, vertical_range: float
+    range_radius: np.ndarray,
+    vertical_offset: np.ndarray,
+    vertical_range: float | VerticalReach,
 ) -> np.ndarray:
     """Horizontal radius of each range circle given its foot's vertical offset.
 
     ``range_radius`` ``(..., k)`` (or ``(k,)``): the flat-ground radii (``Reach.range_radius``
     of each circle's limb); ``vertical_offset`` ``(..., k)``: each foot's height minus its
     nominal height (torso z - nominal height), metres, + above; ``vertical_range``: the
-    offset at which the limb is out of range (``RobotSpec.vertical_range``). Broadcasts;
-    returns radii >= 0 (0: that foot cannot be served at that torso height at all).
+    sampled profile (``Reach.vertical``), or the offset at which the limb is out of range
+    (``RobotSpec.vertical_range``: the ellipse). Broadcasts; returns radii >= 0 (0: that
+    foot cannot be served at that torso height at all).
     """
+    if isinstance(vertical_range, VerticalReach):
+        return vertical_range.radius(range_radius, vertical_offset)
     if not vertical_range > 0:
         raise ValueError(f"vertical_range={vertical_range}: must be > 0")
     u = np.asarray(vertical_offset, dtype=np.float64) / float(vertical_range)

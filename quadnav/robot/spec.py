@@ -15,6 +15,7 @@ import numpy as np
 
 if TYPE_CHECKING:
     from quadnav.robot.limb_underside import LimbUnderside
+    from quadnav.robot.reach_model import VerticalReach
 
 LIMB_NAMES = {1: "front_left", 2: "front_right", 3: "back_right", 4: "back_left"}
 
@@ -115,3 +116,6 @@ class Reach:
     # the limbs' lowest points in stance (robot/limb_underside.py): what the step planner's
     # limb clearance checks footholds against; None (a hand-made Reach) skips that check
     underside: LimbUnderside | None = None
+    # the range circles' radius against a foot's vertical offset (reach_model.VerticalReach);
+    # None: the ellipse of RobotSpec.vertical_range
+    vertical: VerticalReach | None = None

@@ -26,7 +26,9 @@ h_wy: 1.0                # heuristic / goal metric weight of y (per m^2)
 h_wyaw: 1.0              # heuristic / goal metric weight of yaw (per rad^2), wrapped to +-pi
 goal_threshold: 0.1      # goal when the metric error of the estimated torso is below this
 full_cycle_goal: true    # ... and only after whole cycles, so the robot ends standing square
-max_height_diff_m: 0.3   # a foothold may differ from the terrain under the desired foothold by at most this (metres)
+max_height_diff_m: 0.45  # a foothold may differ from the terrain under the desired foothold by at most this (metres):
+                         # a bound on the search only; what the limbs reach is the torso-shift check's (3-D reach).
+                         # 0.3 refused every step onto a 0.35 m terrace, the desired foothold being just below it
 w_shift: .inf            # a move the crawl cannot shift the torso for (no point of the staying feet's triangle,
                          # shrunk by the robot's support_margin, in all five range circles) costs this; .inf
                          # forbids it, 0 turns the check off (the report)

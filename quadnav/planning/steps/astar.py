@@ -84,7 +84,11 @@ from quadnav.planning.steps.torso_estimate import (
     estimate_torso,
     wrap_angle,
 )
-from quadnav.planning.steps.validity import move_is_valid, torso_can_shift
+from quadnav.planning.steps.validity import (
+    move_is_valid,
+    plane_offsets_moved,
+    torso_can_shift,
+)
 from quadnav.robot.spec import Reach, RobotSpec
 from quadnav.world.world import Pose2
 
@@ -111,7 +115,7 @@ class AStarStepPlannerConfig:
     h_wyaw: float = 1.0
     goal_threshold: float = 0.1
     full_cycle_goal: bool = True
-    max_height_diff_m: float = 0.3
+    max_height_diff_m: float = 0.45
     w_shift: float = math.inf
     shift_reach_margin_m: float = 0.03
     shift_3d: bool = True
@@ -333,7 +337,12 @@ class AStarStepPlanner(StepPlanner):
         base_c = (base - base.mean(axis=0)).tolist()  # the base state about its centre
         shift_margin = float(robot.support_margin)
         # 3-D reach in the shift check: circles shrunk by each foot's vertical offset
-        shift_vrange = float(robot.vertical_range) if c.shift_3d else None
+        # (the profile sampled from the model when the reach has one, else the ellipse)
+        shift_vrange = (
+            (reach.vertical if reach.vertical is not None else float(robot.vertical_range))
+            if c.shift_3d
+            else None
+        )
         xyz = scatter.xyz
         radius = (
             [float(c.successor_radius)] * 4
@@ -490,6 +499,14 @@ class AStarStepPlanner(StepPlanner):
             sg = yaw_sign[li]
             nyaw = np.arctan2(vy + sg * (cxy[:, 1] - fy), vx + sg * (cxy[:, 0] - fx))
             shift_penalty = None
+            # each foot's height above the plane of the four and the landing (the torso
+            # tilted towards it as far as the gait may): the 3-D reach and the limb
+            # clearance's level both read it
+            offsets = (
+                plane_offsets_moved(xyz[feet_idx], xyz[cand], c.shift_max_tilt_rad)
+                if shift_vrange is not None or clearance is not None
+                else None
+            )
             if c.w_shift > 0:
                 # the heading the gait will use: the 2-D Kabsch fit of the base state to the
                 # new stance (fit_torso_xy_yaw), linear in each foot, so one foot's update
@@ -507,6 +524,7 @@ class AStarStepPlanner(StepPlanner):
                     c.shift_reach_margin_m,
                     shift_vrange,
                     c.shift_max_tilt_rad,
+                    offsets if shift_vrange is not None else None,
                 )
                 if math.isinf(c.w_shift):
                     n_ok = int(ok.sum())
@@ -514,11 +532,13 @@ class AStarStepPlanner(StepPlanner):
                     if not n_ok:
                         continue
                     cand, cxy, nyaw, kyaw = cand[ok], cxy[ok], nyaw[ok], kyaw[ok]
+                    if offsets is not None:
+                        offsets = offsets[ok]
                 else:
                     shift_penalty = np.where(ok, 0.0, c.w_shift)
             if clearance is not None:
                 # the limb standing there must clear the faces around it (its shin leans out)
-                ok = clearance.ok(li, xyz[cand], kyaw if c.w_shift > 0 else nyaw)
+                ok = clearance.ok(li, xyz[cand], kyaw if c.w_shift > 0 else nyaw, offsets[:, 4])
                 n_ok = int(ok.sum())
                 if n_ok < len(cand):
                     rejected["limb_clearance"] += len(cand) - n_ok

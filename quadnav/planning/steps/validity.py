@@ -20,7 +20,7 @@ import math
 import numpy as np
 
 from quadnav.planning.steps.stability import triangle_margin
-from quadnav.robot.reach_model import effective_range_radius
+from quadnav.robot.reach_model import VerticalReach, effective_range_radius
 
 # limb indices (limb - 1): FL=0, FR=1, BR=2, BL=3
 _LEFT_RIGHT = ((0, 1), (3, 2))  # front segment, back segment
@@ -206,8 +206,9 @@ def torso_can_shift(
     range_radius: np.ndarray,
     margin: float,
     reach_margin: float = 0.0,
-    vertical_range: float | None = None,
+    vertical_range: float | VerticalReach | None = None,
     max_tilt: float = 0.0,
+    offsets: np.ndarray | None = None,
 ) -> np.ndarray:
     """``(n,)``: whether the crawl gait can place the torso for limb ``leg`` moving from
     ``feet_xy`` ``(4, 2|3)`` to each ``cand_xy`` ``(n, 2|3)``: some point at least ``margin``
@@ -217,13 +218,17 @@ def torso_can_shift(
     region). ``reach_margin`` shrinks the circles: the point must be that far inside every
     limb's range, not on its rim, so the IK keeps some slack.
 
-    **3-D reach**: with ``vertical_range`` (``RobotSpec.vertical_range``) and feet and
+    **3-D reach**: with ``vertical_range`` (``Reach.vertical``, the sampled profile, or
+    the number ``RobotSpec.vertical_range``, its ellipse) and feet and
     landings given with their heights (x, y, z), each circle is first shrunk to the radius
     its limb has at its foot's vertical offset (``reach_model.effective_range_radius``),
     the offset being the foot's height above the plane of the five points with its tilt
     clipped to ``max_tilt`` (rad; the gait's ``rotation.max_tilt_rad``: the torso tilts
     that far towards its feet), as the gait's ``torso_target`` does. A 0.30 m circle sampled
     at nominal height on flat ground otherwise says yes to a foot 0.25 m below the others.
+
+    ``offsets`` ``(n, 5)``: ``plane_offsets_moved(feet_xy, cand_xy, max_tilt)`` when the
+    caller has it already.
 
     Tested on a grid of points of the triangle, so a region smaller than the grid's spacing
     (1/12 of the triangle) can be missed: the rule errs towards rejecting."""
@@ -243,7 +248,7 @@ def torso_can_shift(
     cx, cy = fx - (cs * bx - sn * by), fy - (sn * bx + cs * by)
     radius = np.asarray(range_radius, dtype=np.float64)[limbs]
     if vertical_range is not None and f.shape[1] >= 3 and c.shape[1] >= 3:
-        dz = plane_offsets_moved(f, c, max_tilt)  # (n, 5)
+        dz = plane_offsets_moved(f, c, max_tilt) if offsets is None else offsets  # (n, 5)
         radius = effective_range_radius(radius, dz, vertical_range)
     r2 = np.maximum(radius - reach_margin, 0.0) ** 2
     dx = pts[:, 0, None, None] - cx  # (k, n, 5)

@@ -101,8 +101,10 @@ def test_the_lean_turns_with_the_heading():
     foot = np.zeros((1, 3))
     # the known shape: below the wall's top, the leg reaches more than 8 cm behind the foot
     # and not 2 cm ahead of it
-    low = under.z[0] < 0.15
-    assert under.xy[0][low, 0].min() < -0.1 and under.xy[0][low, 0].max() < 0.02
+    level = int(under.level_of(np.zeros(1))[0])  # the foot on the plane of the feet
+    xy, z = under.xy[0][level], under.z[0][level]
+    low = z < 0.15
+    assert xy[low, 0].min() < -0.1 and xy[low, 0].max() < 0.02
     assert not clearance.ok(0, foot, np.array([0.0]))[0]
     assert clearance.ok(0, foot, np.array([np.pi]))[0]
 
@@ -113,3 +115,25 @@ def test_flat_ground_clears_every_limb_at_any_heading(robot):
     feet = np.column_stack([np.zeros(8), np.zeros(8), np.full(8, 0.2)])
     for limb in range(4):
         assert clearance.ok(limb, feet, np.linspace(-np.pi, np.pi, 8)).all()
+
+
+def test_a_foot_below_the_others_has_its_thigh_higher(robot):
+    """On a terrace the crawl stands a foot below the plane of the feet with the torso high
+    over it: the limb's far points (the thigh, towards the hip) rise by about that offset,
+    and a tread 0.45 m above the foot, from 0.3 m out, is clear of it only there (its
+    thigh is 0.40 m up at nominal, 0.65 m with the foot 0.26 m below the plane)."""
+    under = robot.reach.underside
+    levels = under.levels
+    far = [
+        float(np.mean(z[np.hypot(*xy.T) > 0.25]))
+        for xy, z in zip(under.xy[0], under.z[0], strict=True)
+    ]
+    rise = np.diff(far) / np.diff(levels)  # metres of thigh height per metre of foot offset
+    assert np.all(rise < -0.6) and np.all(rise > -1.2)
+    grid = GridMap.from_region((-1.0, -1.0, 1.0, 1.0), 0.02, fill=0.0, name="height")
+    gx, gy = grid.mesh_xy()
+    tread = np.where(np.hypot(gx, gy) > 0.3, 0.45, 0.0)  # all round: any heading
+    clearance = LimbClearance(grid.with_data(tread), under, margin=0.0)
+    foot = np.zeros((1, 3))
+    assert clearance.ok(0, foot, np.zeros(1), np.array([levels[0]]))[0]
+    assert not clearance.ok(0, foot, np.zeros(1), np.array([0.0]))[0]
