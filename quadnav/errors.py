@@ -34,11 +34,23 @@ class MissingDependency(QuadnavError, RuntimeError):
     def __init__(self, package: str, context: str = "") -> None:
         self.package = package
         where = f" ({context})" if context else ""
+        # import names whose distribution is called otherwise (pip install foxglove is a
+        # different project altogether)
+        dist = DISTRIBUTIONS.get(package.split(".")[0], package)
         super().__init__(
             f"the Python package {package!r} is not installed{where}; install it "
-            f"(python -m pip install {package}) - this is an incomplete environment, "
+            f"(python -m pip install {dist}) - this is an incomplete environment, "
             "not a mistake in the config"
         )
+
+
+DISTRIBUTIONS = {
+    "foxglove": "foxglove-sdk",
+    "fcl": "python-fcl",
+    "hydra": "hydra-core",
+    "yaml": "pyyaml",
+    "sklearn": "scikit-learn",
+}
 
 
 def missing_dependency(exc: BaseException, context: str = "") -> MissingDependency | None:

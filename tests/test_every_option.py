@@ -103,6 +103,13 @@ def test_a_missing_package_inside_a_plugin_is_not_a_config_error(
         build({"_target_": plugin_needing_a_missing_package}, BodyPlanner, "planner/body")
 
 
+def test_the_install_advice_names_the_distribution_not_the_import():
+    # `pip install foxglove` is another project; the traces need foxglove-sdk
+    assert "pip install foxglove-sdk)" in str(MissingDependency("foxglove"))
+    assert "pip install python-fcl)" in str(MissingDependency("fcl"))
+    assert "pip install networkx)" in str(MissingDependency("networkx"))
+
+
 def test_a_typo_in_the_target_stays_a_config_error():
     from quadnav.planning.body.base import BodyPlanner
 

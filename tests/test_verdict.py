@@ -129,7 +129,10 @@ MADE_TO_FAIL = {
 def test_a_dirty_walk_fails_with_its_status_and_exit_code_1(tmp_path, status):
     out = tmp_path / "run"
     overrides = with_test_robots(MADE_TO_FAIL[status], tmp_path / "robots")
-    proc = run_cli("world=step", "trace.rate_hz=5", *overrides, f"hydra.run.dir={out}")
+    # open loop: the closed loop would try to re-plan round every made-up defect first
+    proc = run_cli(
+        "world=step", "trace.rate_hz=5", "gait.max_replans=0", *overrides, f"hydra.run.dir={out}"
+    )
     row = json.loads((out / "result.json").read_text())
     assert proc.returncode == 1, proc.stderr[-2000:]
     assert row["success"] is False and row["status"] == status, row["message"]

@@ -43,4 +43,4 @@ limb_clearance_m: 0.02   # a foothold is kept only when the limb standing there 
                          # (metres); a shin leans out over a block beside its foot. null turns the check off
 max_start_snap_m: 0.2    # the start's base-state feet must have a foothold this close (metres)
 max_expansions: 20000    # expansion budget; then status no_step_plan
-max_time_s: 5.0          # wall-clock budget of one plan (seconds); then status no_step_plan
+max_time_s: 5.0          # budget of one plan in CPU seconds (the same on a loaded machine); then status no_step_plan

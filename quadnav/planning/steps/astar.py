@@ -59,7 +59,8 @@ What the search does, and where it departs from the report (each departure has a
 - **Goal** (Algorithms 4, 8): the weighted error to the goal pose below
   ``goal_threshold``; with ``full_cycle_goal`` (default) only after whole cycles (the next
   limb is the first of the step order), so the robot ends standing square on its footholds.
-- **Budgets**: ``max_expansions`` and ``max_time_s`` end the search with ``no_step_plan``.
+- **Budgets**: ``max_expansions`` and ``max_time_s`` (CPU seconds, so a loaded machine gives
+  the same answer) end the search with ``no_step_plan``.
 """
 
 from __future__ import annotations
@@ -289,6 +290,9 @@ class AStarStepPlanner(StepPlanner):
         banned: frozenset = frozenset(),
     ) -> FootstepPlan:
         t0 = time.perf_counter()
+        # the budget is CPU time: a sweep's jobs share the cores, and a wall-clock budget
+        # made the same search succeed or fail with the machine's load
+        cpu0 = time.process_time()
         c = self.cfg
         scatter = maps.scatter
         order = tuple(int(x) for x in robot.step_order)
@@ -458,9 +462,10 @@ class AStarStepPlanner(StepPlanner):
                     "without reaching the goal",
                     expansions,
                 )
-            if time.perf_counter() - t0 > c.max_time_s:
+            if time.process_time() - cpu0 > c.max_time_s:
                 raise fail(
-                    f"step search spent max_time_s={c.max_time_s} s without reaching the goal",
+                    f"step search spent max_time_s={c.max_time_s} s of CPU time "
+                    "without reaching the goal",
                     expansions,
                 )
             expansions += 1
