@@ -13,9 +13,10 @@ cover where the foot sits relative to the torso while it is planted (the torso m
 a planted foot by about a step length, and sideways into each support triangle). The
 limb's collision shapes, its foot excepted, are covered with surface points ``spacing``
 apart; only the lowest point over each ``spacing`` square of the ground is kept, over all
-the sampled postures. The result, per limb, is a small height field in the torso's
-heading frame, relative to the point under the foot: the terrain near a foothold must
-stay below it. A heading turn leaves heights unchanged, so one field serves every yaw.
+the sampled postures (wider ones for the knee, above ``UPPER``). The result, per limb, is
+a small height field in the torso's heading frame, relative to the point under the foot:
+the terrain near a foothold must stay below it. A heading turn leaves heights unchanged,
+so one field serves every yaw.
 
 How high the torso stands over *this* foot matters too: on a terrace the crawl stands a
 foot 0.35 m below the others with the torso well above it, and that foot's thigh rides
@@ -41,6 +42,12 @@ SPACING = 0.02  # metres between surface points, and the ground squares they are
 # fractions of the step length (along the heading) and of the step length (across it)
 ALONG = (-0.75, 0.0, 0.75)
 ACROSS = (-0.5, 0.0, 0.5)
+# higher up the limb (the knee) the field also covers wider postures: a knee leans out
+# further than the ankle when the torso strays, and only tall obstacles (a 0.8 m box) reach
+# it, so the extra caution costs little on low blocks. Above UPPER * nominal height, the
+# postures ALONG x WIDE_ALONG, ACROSS x WIDE_ACROSS count too
+UPPER = 0.45
+WIDE_ALONG, WIDE_ACROSS = 4.0 / 3.0, 1.5
 # the foot's offsets above (+) the plane of the feet the field is sampled at, as fractions
 # of the nominal torso height (robosimian: -0.26, -0.13, 0, +0.13, +0.26 m)
 LEVELS = (-0.4, -0.2, 0.0, 0.2, 0.4)
@@ -118,6 +125,8 @@ def limb_underside(model: RobotModel, spacing: float = SPACING) -> LimbUnderside
     dl = float(spec.step_length)
     h0 = float(spec.nominal_height)
     offsets = np.array([(a * dl, b * dl) for a in ALONG for b in ACROSS])
+    wide = offsets * np.array([WIDE_ALONG, WIDE_ACROSS])
+    upper = UPPER * h0
     # the points of every limb link's shapes, in their link frames (the foot left out)
     feet = {int(i) for i in model.foot_index}
     # each link's limb index 0..3 (-1: the torso and what is fixed to it)
@@ -141,15 +150,17 @@ def limb_underside(model: RobotModel, spacing: float = SPACING) -> LimbUnderside
         height = h0 - level  # a foot `level` above the plane: the torso that much nearer it
         torso = np.array([0.0, 0.0, height, 0.0, 0.0, 0.0, 1.0])
         rel: list[list[np.ndarray]] = [[] for _ in range(4)]
-        for off in offsets:
-            targets = np.column_stack([base + off, np.zeros(4)])
-            result = model.ik(torso, targets, seed=q_seed)
-            if not result.ok:  # beyond this robot's reach: its stance never goes there
-                continue
-            mats = model.link_matrices(torso, result.q)
-            for k, pts in local.items():
-                li = limb_of[k]
-                rel[li].append(pts @ mats[k, :3, :3].T + mats[k, :3, 3] - targets[li])
+        for postures, lowest in ((offsets, min_height), (wide, upper)):
+            for off in postures:
+                targets = np.column_stack([base + off, np.zeros(4)])
+                result = model.ik(torso, targets, seed=q_seed)
+                if not result.ok:  # beyond this robot's reach: its stance never goes there
+                    continue
+                mats = model.link_matrices(torso, result.q)
+                for k, pts in local.items():
+                    li = limb_of[k]
+                    p = pts @ mats[k, :3, :3].T + mats[k, :3, 3] - targets[li]
+                    rel[li].append(p[p[:, 2] >= lowest])
         top = height - BELOW_TORSO * h0
         for li in range(4):
             pts = np.concatenate(rel[li]) if rel[li] else np.zeros((0, 3))
