@@ -39,6 +39,7 @@ from quadnav.errors import ConfigError
 from quadnav.gait.base import Gait, Motion
 from quadnav.gait.cspace import JointSpacePlanner
 from quadnav.gait.orientation import foot_rotations, slerp
+from quadnav.gait.segment import Segment, solve_segment
 from quadnav.gait.support_region import (
     TorsoTarget,
     fit_torso_xy_yaw,
@@ -49,6 +50,7 @@ from quadnav.gait.support_region import (
 )
 from quadnav.gait.swing import ACROSS, lift_clearance, lifted_arc, smooth_profile
 from quadnav.gait.torso_rotation import TorsoPose, TorsoRotation
+from quadnav.gait.transitions import CSpaceTransitions, _not_better
 from quadnav.maps.terrain import TerrainMaps
 from quadnav.planning.steps.base import FootstepPlan
 from quadnav.robot.reach_model import reach_band
@@ -83,7 +85,6 @@ POSE_NUDGES = tuple(
 # the closed loop re-plans from at most this many steps back (a cycle: the foot in the way
 # was put down within the last four steps)
 MAX_BACKTRACK = 4
-PLANT_RADIUS = 0.01  # metres: a swing foot this close (horizontally) to a foothold is over it
 GROUND_RING = 12  # directions of the ring of points a foot's nearby terrain is sampled on
 COM_CHOICES = ("torso", "links")
 
@@ -91,21 +92,6 @@ COM_CHOICES = ("torso", "links")
 # the closed loop's re-plan: (stance's foothold indices (4,), next leg, banned moves) ->
 # a plan from that stance, or None when there is none
 Replan = Callable[[np.ndarray, int, frozenset], FootstepPlan | None]
-
-
-@dataclass
-class Segment:
-    """The commanded ticks of one shift or swing, before IK."""
-
-    torso: np.ndarray  # (n, 7)
-    feet: np.ndarray  # (n, 4, 3)
-    quats: np.ndarray  # (n, 4, 4)
-    stance: np.ndarray  # (n, 4)
-    support: np.ndarray  # (k, 2) feet spanning the support polygon
-    step: int
-    kind: str  # "shift" | "swing"
-    leg: int = 0
-    lift_off: np.ndarray | None = None  # (3,) a swing's foothold before it (the arc's start)
 
 
 @dataclass(frozen=True)
@@ -155,7 +141,7 @@ class Track:
             del getattr(self, f.name)[mark:]
 
 
-class CrawlGait(Gait):
+class CrawlGait(CSpaceTransitions, Gait):
     """The crawl gait; parameters default to the report's (see conf/gait/crawl.yaml)."""
 
     def __init__(
@@ -758,7 +744,7 @@ class CrawlGait(Gait):
         n = len(seg.torso)
         q_start = state["q"]
         # the whole segment's targets are known up front: one batched solve (ik_batch)
-        joints, ok, residual = _solve_segment(robot, seg, use_quats, q_start)
+        joints, ok, residual = solve_segment(robot, seg, use_quats, q_start)
         self_col, env_col = self._check(collision, seg.torso, joints, seg.stance)
         feet = seg.feet
         if self.planner is not None and np.any(self_col | env_col):
@@ -812,124 +798,6 @@ class CrawlGait(Gait):
         report = collision.check(torso, q, stance)
         return not (report.self_collision or report.env_collision)
 
-    def _replan(self, seg: Segment, robot, collision, state, joints, ok, bad, cspace_log):
-        """An OMPL transition around the bad (colliding or IK-failing) ticks of ``seg``.
-
-        It is planned from the last clear configuration before the first bad tick (the
-        previous segment's last one when the first tick is bad) to the first clear one after
-        the last: those are collision-free and solved by construction, where the first and
-        last airborne ticks need not be. Returns ``(torso, joints, stance, ok, self_col,
-        env_col)`` for the whole segment, or None.
-        """
-        bad = bad | ~ok
-        idx = np.flatnonzero(bad)
-        n = len(seg.torso)
-        if idx[-1] == n - 1:
-            cspace_log.append(f"step {seg.step} {seg.kind}: its last tick is not clear")
-            return None
-        i0, i1 = int(idx[0]) - 1, int(idx[-1]) + 1  # i0 = -1: the previous segment's end
-        q_a = state["q"] if i0 < 0 else joints[i0]
-        torso_a = state["torso"] if i0 < 0 else seg.torso[i0]
-        if seg.kind == "swing":
-            return self._replan_swing(seg, robot, collision, state, joints, ok, i0, i1, q_a)
-        return self._replan_shift(
-            seg, robot, collision, joints, ok, i0, i1, q_a, torso_a, cspace_log
-        )
-
-    def _planted(self, maps, foot: np.ndarray, ends: np.ndarray, radius: float) -> bool:
-        """The swing foot is still (or already) on its foothold: straight above one of the
-        two ``ends`` and touching the terrain within its radius (``_contact``'s rule)."""
-        if np.min(np.hypot(*(ends[:, :2] - foot[:2]).T)) > PLANT_RADIUS:
-            return False
-        return bool(
-            foot[2] - self._ground_max(maps, foot[None, :2], radius)[0] < self.contact_height
-        )
-
-    def _replan_swing(self, seg, robot, collision, state, joints, ok, i0, i1, q_a):
-        cspace_log = state["cspace_log"]
-        leg, maps, radius = seg.leg, state["maps"], float(robot.spec.foot_radius)
-        torso = seg.torso[0]
-        ends = np.array([seg.lift_off, seg.feet[-1, leg - 1]])
-        idx = np.asarray(robot.limb_joints(leg))
-        q_b = joints[i1]
-        base_q = q_b.copy()
-        stance0 = seg.stance[0].copy()
-
-        def stance_of(q: np.ndarray) -> np.ndarray:
-            st = stance0.copy()
-            st[leg - 1] = self._planted(maps, robot.foot_positions(torso, q)[leg - 1], ends, radius)
-            return st
-
-        def valid(x: np.ndarray) -> bool:
-            q = base_q.copy()
-            q[idx] = x
-            return self._free(collision, torso, q, stance_of(q))
-
-        if not (valid(q_a[idx]) and valid(q_b[idx])):
-            cspace_log.append(f"step {seg.step} swing: an end of the transition is in collision")
-            return None
-        m = i1 - i0 + 1
-        path = self.planner.plan(q_a[idx], q_b[idx], robot.lower[idx], robot.upper[idx], valid, m)
-        if path is None:
-            cspace_log.append(f"step {seg.step} swing: no joint-space path found")
-            return None
-        out, new_ok, stance = joints.copy(), ok.copy(), seg.stance.copy()
-        lo = max(i0, 0)
-        rows = path[1:] if i0 < 0 else path  # i0 = -1 is the previous segment's tick
-        out[lo : i1 + 1] = base_q
-        out[lo : i1 + 1, idx] = rows
-        new_ok[lo : i1 + 1] = True  # the moving limb has no target now; the others hold q_b's
-        for i in range(lo, i1 + 1):
-            stance[i] = stance_of(out[i])
-        self_col, env_col = self._check(collision, seg.torso, out, stance)
-        cspace_log.append(f"step {seg.step} swing: planned in limb {leg}'s joint space")
-        return seg.torso, out, stance, new_ok, self_col, env_col
-
-    def _replan_shift(self, seg, robot, collision, joints, ok, i0, i1, q_a, torso_a, cspace_log):
-        """A torso path (x, y, z, roll, pitch, yaw) whose IK configurations are collision-free."""
-        use_quats = bool(robot.spec.foot_orientation)
-        feet, quats = seg.feet[0], seg.quats[0]
-        stance = seg.stance[0]
-        start = np.concatenate([torso_a[:3], _rpy(torso_a)])
-        goal = np.concatenate([seg.torso[i1, :3], _rpy(seg.torso[i1])])
-        goal[3:] = start[3:] + np.angle(np.exp(1j * (goal[3:] - start[3:])))
-        pad = np.array([0.15, 0.15, 0.1, 0.3, 0.3, 0.3])
-        lower = np.minimum(start, goal) - pad
-        upper = np.maximum(start, goal) + pad
-
-        def pose(x: np.ndarray) -> np.ndarray:
-            return np.concatenate([x[:3], Rotation.from_euler("xyz", x[3:]).as_quat()])
-
-        def valid(x: np.ndarray) -> bool:
-            res = robot.ik(pose(x), feet, quats if use_quats else None, seed=q_a)
-            return bool(res.ok) and self._free(collision, pose(x), res.q, stance)
-
-        m = i1 - i0 + 1
-        path = self.planner.plan(start, goal, lower, upper, valid, m)
-        if path is None:
-            cspace_log.append(f"step {seg.step} shift: no torso path found")
-            return None
-        lo = max(i0, 0)
-        rows = path[1:] if i0 < 0 else path
-        torso = seg.torso.copy()
-        torso[lo : i1 + 1] = np.array([pose(x) for x in rows])
-        k = len(rows)
-        part = Segment(
-            torso=torso[lo : i1 + 1],
-            feet=np.broadcast_to(feet, (k, 4, 3)),
-            quats=np.broadcast_to(quats, (k, 4, 4)),
-            stance=seg.stance[lo : i1 + 1],
-            support=seg.support,
-            step=seg.step,
-            kind=seg.kind,
-        )
-        qs, part_ok, _ = _solve_segment(robot, part, use_quats, q_a)
-        out, new_ok = joints.copy(), ok.copy()
-        out[lo : i1 + 1], new_ok[lo : i1 + 1] = qs, part_ok
-        self_col, env_col = self._check(collision, torso, out, seg.stance)
-        cspace_log.append(f"step {seg.step} shift: planned in torso pose space")
-        return torso, out, seg.stance.copy(), new_ok, self_col, env_col
-
     def _com(self, robot, torso: np.ndarray, joints: np.ndarray) -> np.ndarray:
         """Mass-weighted centre of mass (x, y) of every link, per tick."""
         masses = np.asarray(robot.link_masses(), dtype=np.float64)
@@ -970,27 +838,6 @@ class CrawlGait(Gait):
         )
 
 
-def _solve_segment(robot, seg: Segment, use_quats: bool, seed: np.ndarray):
-    """``(q (n, n_joints), ok (n,), residual (n,))`` of every tick of ``seg``: batched when
-    the robot model offers ``ik_batch``, otherwise tick by tick seeded from the last answer."""
-    quats = seg.quats if use_quats else None
-    if hasattr(robot, "ik_batch"):
-        q, ok, residual = robot.ik_batch(seg.torso, seg.feet, quats, seed=seed)
-        return np.asarray(q, dtype=np.float64), np.asarray(ok, dtype=bool), np.asarray(residual)
-    n = len(seg.torso)
-    q = np.empty((n, len(seed)))
-    ok = np.zeros(n, dtype=bool)
-    residual = np.zeros(n)
-    q_prev = seed
-    for i in range(n):
-        res = robot.ik(seg.torso[i], seg.feet[i], None if quats is None else quats[i], seed=q_prev)
-        ok[i], residual[i] = bool(res.ok), float(res.residual)
-        q[i] = res.q
-        if res.ok:
-            q_prev = np.asarray(res.q, dtype=np.float64)
-    return q, ok, residual
-
-
 def _body_points(robot) -> np.ndarray:
     """``(p, 3)`` points on the collision shapes of the torso and the links fixed to the first
     joint of each limb (the shoulders), torso frame, nominal posture: what must not sink onto
@@ -1028,17 +875,6 @@ def _body_points(robot) -> np.ndarray:
     dxy = np.hypot(*(pts[:, None, :2] - pts[None, :, :2]).transpose(2, 0, 1))
     below = (dxy < 0.01) & (pts[None, :, 2] < pts[:, None, 2] - 1e-6)
     return pts[~below.any(axis=1)]
-
-
-def _not_better(new: tuple, old: tuple) -> bool:
-    """True when (ok, self_col, env_col) ``new`` has at least as many bad ticks as ``old``."""
-    bad_new = np.count_nonzero(~new[0]) + np.count_nonzero(new[1] | new[2])
-    bad_old = np.count_nonzero(~old[0]) + np.count_nonzero(old[1] | old[2])
-    return bool(bad_new >= bad_old)
-
-
-def _rpy(torso: np.ndarray) -> np.ndarray:
-    return Rotation.from_quat(torso[3:]).as_euler("xyz")
 
 
 @dataclass(frozen=True)
