@@ -39,7 +39,7 @@ if TYPE_CHECKING:
 
 log = logging.getLogger(__name__)
 
-VERSION = 3  # bump when the sampling changes, to invalidate cached files
+VERSION = 4  # bump when the sampling changes, to invalidate cached files
 N_DIRECTIONS = 24
 STEP = 0.02  # metres between samples along a direction
 CHUNK = 5  # samples per direction solved in one batch
@@ -50,7 +50,7 @@ HEIGHT_SPREAD = 0.075  # fraction of the nominal torso height above and below it
 # heights, and a fresh machine samples each robot once (robosimian: 3 s)
 VERTICAL = np.arange(-6, 8) / 10.0
 VERTICAL_DIRECTIONS = 8
-VERTICAL_STEP = 0.03
+VERTICAL_STEP = 0.06
 _MEMORY: dict[str, Reach] = {}
 
 
@@ -187,5 +187,19 @@ def _vertical_profile(model: RobotModel, flat_radius: float) -> VerticalReach:
             ok, _ = _solve_grid(model, height, dirs * step)
             alive = bool(ok.all())
             radius = step if alive else radius
+        # then the last coarse step in STEP's: the flat radius is known to STEP, and a ratio
+        # off by a coarse step shrank every circle of a foot a few cm below the others
+        for fine in radius + np.arange(1, round(VERTICAL_STEP / STEP)) * STEP:
+            ok, _ = _solve_grid(model, height, dirs * fine)
+            if not ok.all():
+                break
+            radius = float(fine)
         ratio[k] = radius / max(flat_radius, 1e-9)
-    return VerticalReach(dz, ratio)
+    # never below the ellipse of the robot's vertical_range: the samples move all four feet
+    # at once, while the crawl sets the torso's height and tilt for the stance, so a foot a
+    # few centimetres off the others loses less than the samples say (every world walked
+    # cleanly with the ellipse there); far off, the samples are the truth and the ellipse,
+    # 0 beyond vertical_range, refused steps the limbs can take
+    vr = float(model.spec.vertical_range)
+    ellipse = np.sqrt(np.clip(1.0 - (dz / vr) ** 2, 0.0, 1.0))
+    return VerticalReach(dz, np.maximum(ratio, ellipse))
