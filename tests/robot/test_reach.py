@@ -39,3 +39,33 @@ def test_reach_is_cached_on_disk(tmp_path, monkeypatch):
     second = RobotModel("a1", reach_cache_dir=str(tmp_path)).reach
     np.testing.assert_array_equal(first.pair_distance, second.pair_distance)
     np.testing.assert_array_equal(first.foot_radius, second.foot_radius)
+
+
+def test_the_vertical_profile_is_what_the_limbs_reach(models):
+    """robosimian's profile against its IK: at a foot 0.26 m above its nominal place (the
+    torso that much lower) the ellipse of its 0.25 m vertical range says 0, the profile
+    says about two thirds of the flat radius, and every limb reaches that far in every
+    direction, while a little further some direction fails; at nominal it is the flat one."""
+    m = models("robosimian")
+    r = m.reach
+    prof = r.vertical
+    assert prof is not None and np.all(np.diff(prof.dz) > 0)
+    assert np.interp(0.0, prof.dz, prof.ratio) == 1.0
+    flat = float(r.range_radius.min())
+    k = int(np.argmin(np.abs(prof.dz - 0.4 * m.spec.nominal_height)))
+    dz = float(prof.dz[k])
+    radius = flat * float(prof.ratio[k])
+    assert 0.5 * flat < radius < 0.9 * flat
+    angles = np.linspace(0, 2 * np.pi, reach_module.VERTICAL_DIRECTIONS, endpoint=False)
+    dirs = np.column_stack([np.cos(angles), np.sin(angles)])
+    height = m.spec.nominal_height - dz
+    ok, _ = reach_module._solve_grid(m, height, dirs * radius)
+    assert ok.all()
+    ok, _ = reach_module._solve_grid(m, height, dirs * (radius + 2 * reach_module.STEP))
+    assert not ok.all()
+    # and the circles read it: effective_range_radius with the profile, not the ellipse
+    from quadnav.robot.reach_model import effective_range_radius
+
+    out = effective_range_radius(r.range_radius, np.full(4, dz), prof)
+    np.testing.assert_allclose(out, r.range_radius * prof.ratio[k])
+    assert np.all(effective_range_radius(r.range_radius, np.full(4, dz), 0.25) == 0)
