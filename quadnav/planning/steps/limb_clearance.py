@@ -9,19 +9,21 @@ foothold at ground point ``p`` and heading ``yaw``, every point ``(u, h)`` must 
 height map max-filtered over one cell each way, so a point between cell centres cannot slip
 past a face.
 
-Most footholds are nowhere near a face: the terrain within the underside's reach of them
-rises less than its lowest point. One lookup in a precomputed "rise" map (the highest
-terrain within that reach, less the cell's own height) passes those, and only the rest are
-checked point by point.
+Most footholds are nowhere near a face: the terrain around them rises less than the
+underside above it. A few lookups in precomputed "rise" maps (the highest terrain within a
+ring's radius, less the cell's own height, against the lowest underside point in that
+ring) pass those, and only the rest are checked point by point.
 """
 
 from __future__ import annotations
 
 import numpy as np
-from scipy.ndimage import maximum_filter
+from scipy.ndimage import maximum_filter, minimum_filter
 
 from quadnav.maps.grid_map import GridMap
 from quadnav.robot.limb_underside import LimbUnderside
+
+RINGS = (0.15, 0.3, 0.5, 0.75, 1.0)  # the prefilter's rings, fractions of the underside's reach
 
 
 class LimbClearance:
@@ -35,19 +37,39 @@ class LimbClearance:
         self.top = maximum_filter(h, size=3, mode="nearest")
         self.under = underside
         self.margin = float(margin)
+        # rings about the foot: within each, the terrain's rise over the foot (a square
+        # max filter of the ring's outer radius, so conservative) against the lowest
+        # underside point in that ring. Passing every ring passes the foothold without the
+        # point-by-point check; one ring over the whole reach let almost nothing pass on a
+        # 15-degree hill (0.09 m of rise 0.35 m out, under a shin 0.1 m up at the foot)
         reach = max(
             (float(np.abs(u).max()) for per_level in underside.xy for u in per_level if len(u)),
             default=0.0,
         )
-        k = int(np.ceil(reach / self.res)) + 1
-        with np.errstate(invalid="ignore"):  # -inf - -inf where the map is unknown
-            rise = maximum_filter(h, size=2 * k + 1, mode="nearest") - h
-        self.rise = np.where(np.isfinite(rise), rise, np.inf)
-        # a foothold whose surroundings rise less than this needs no point-by-point check
-        self.floor = [
-            [float(z.min()) - self.margin if len(z) else np.inf for z in per_level]
-            for per_level in underside.z
-        ]
+        self.rings = np.array(RINGS) * reach * np.sqrt(2.0)  # the square's corners too
+        # the foot's height is read between cell centres (bilinear): the lowest of the cells
+        # round it bounds it from below, and a point of the ring reads `top` a cell and a
+        # half beyond its own distance: both margins taken, the pass is never looser than
+        # the check
+        low = minimum_filter(np.where(np.isfinite(h), h, np.inf), size=3, mode="nearest")
+        rises = []
+        for radius in self.rings:
+            k = int(np.ceil(radius / self.res)) + 2
+            with np.errstate(invalid="ignore"):  # -inf - -inf where the map is unknown
+                rise = maximum_filter(h, size=2 * k + 1, mode="nearest") - low
+            rises.append(np.where(np.isfinite(rise), rise, np.inf))
+        inner = np.concatenate([[0.0], self.rings[:-1]])
+        # passed[limb, level]: the cells where a foot of that limb at that level passes every
+        # ring (one lookup per foothold in the search's inner loop)
+        self.passed = np.ones((4, len(underside.levels), *h.shape), dtype=bool)
+        for li, (xy_l, z_l) in enumerate(zip(underside.xy, underside.z, strict=True)):
+            for lv, (xy, z) in enumerate(zip(xy_l, z_l, strict=True)):
+                d = np.hypot(xy[:, 0], xy[:, 1]) if len(z) else np.zeros(0)
+                for a, b, rise in zip(inner, self.rings, rises, strict=True):
+                    ring = (d > a) & (d <= b)
+                    if ring.any():
+                        self.passed[li, lv] &= rise < float(z[ring].min()) - self.margin
+        self.default_level = int(underside.level_of(np.zeros(1))[0])
 
     def _cells(self, xy: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         ny, nx = self.top.shape
@@ -63,18 +85,18 @@ class LimbClearance:
         foot's height above the plane of the feet (m; None: 0, on the plane)."""
         feet = np.asarray(feet, dtype=np.float64)
         n = len(feet)
-        out = np.ones(n, dtype=bool)
         levels = (
-            self.under.level_of(offset)
-            if offset is not None
-            else np.full(n, self.under.level_of(np.zeros(1))[0])
+            self.under.level_of(offset) if offset is not None else np.full(n, self.default_level)
         )
         iy, ix = self._cells(feet[:, :2])
-        rise = self.rise[iy, ix]
+        out = self.passed[limb_index, levels, iy, ix]
+        if out.all():
+            return out
         yaw = np.broadcast_to(np.asarray(yaw, dtype=np.float64), (n,))
-        for level in np.unique(levels):
-            near = (levels == level) & (rise >= self.floor[limb_index][level])
-            if not near.any() or len(self.under.z[limb_index][level]) == 0:
+        for level in np.unique(levels[~out]):
+            near = (levels == level) & ~out
+            if len(self.under.z[limb_index][level]) == 0:
+                out[near] = True
                 continue
             xy, z = self.under.world_points(limb_index, int(level), feet[near], yaw[near])
             py, px = self._cells(xy)

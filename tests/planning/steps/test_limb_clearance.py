@@ -137,3 +137,25 @@ def test_a_foot_below_the_others_has_its_thigh_higher(robot):
     foot = np.zeros((1, 3))
     assert clearance.ok(0, foot, np.zeros(1), np.array([levels[0]]))[0]
     assert not clearance.ok(0, foot, np.zeros(1), np.array([0.0]))[0]
+
+
+def test_the_prefilter_never_changes_the_answer(robot, box_world):
+    """The rings' one-lookup pass is only a shortcut: on rough ground (a box, a slope,
+    noise) every foothold gets the answer of the point-by-point check."""
+    height = TrimeshHeightMapper(resolution=0.02).build(box_world)
+    gx, gy = height.mesh_xy()
+    rng = np.random.default_rng(3)
+    rough = np.nan_to_num(height.data) + 0.12 * gx + rng.normal(0.0, 0.01, gx.shape)
+    height = height.with_data(rough)
+    clearance = LimbClearance(height, robot.reach.underside, margin=0.02)
+    xy = rng.uniform(-1.0, 1.0, size=(600, 2))
+    feet = np.column_stack([xy, height.value_at(xy[:, 0], xy[:, 1])])
+    yaw = rng.uniform(-np.pi, np.pi, 600)
+    offset = rng.uniform(-0.3, 0.3, 600)
+    for limb in range(4):
+        fast = clearance.ok(limb, feet, yaw, offset)
+        clearance_slow = LimbClearance(height, robot.reach.underside, margin=0.02)
+        clearance_slow.passed[:] = False  # every foothold checked point by point
+        slow = clearance_slow.ok(limb, feet, yaw, offset)
+        assert (fast == slow).all()
+        assert 0 < slow.sum() < len(slow)  # both answers occur
