@@ -383,6 +383,12 @@ BEYOND_REPORT = (
         "report, h_step_cost=false",
     ),
     ("body planner's exact cost-to-go heuristic", "planner.body.heuristic=auto", "report"),
+    (
+        "step planner's limb clearance (a planted shin clears the faces beside its foot)",
+        "planner.steps.limb_clearance_m=0.02",
+        "null",
+    ),
+    ("the crawl's closed loop (an unclean step is re-planned)", "gait.max_replans=10", "0"),
 )
 
 
