@@ -47,8 +47,12 @@ def test_committed_table_matches_a_fresh_run(cfg_factory, tmp_path: Path, world:
     committed = _committed(world)
     cfg = cfg_factory("experiment=paper", f"world={world}", "stop_after=steps", "cache=off")
     row = run(cfg, tmp_path)
-    assert row["status"] == "stopped", row["message"]
     assert row["hl_expansions"] == int(committed["hl_expansions"])
+    if committed["status"] == "no_step_plan":  # (terraces: the step search's budget runs out)
+        # the same failure; how many expansions fit in its CPU seconds is the machine's
+        assert row["status"] == "no_step_plan", row["message"]
+        return
+    assert row["status"] == "stopped", row["message"]
     assert row["step_expansions"] == int(committed["step_expansions"])
     assert row["n_steps"] == int(committed["n_steps"])
     assert row["path_length_m"] == pytest.approx(float(committed["path_length_m"]), abs=1e-3)
