@@ -331,6 +331,9 @@ def suite_table(df: pd.DataFrame) -> pd.DataFrame:
     if out.empty:
         return out
     out["IK-failure ticks"] = out["IK-failure ticks"].astype(int)
+    for counts in ("sim replays", "sim fell"):  # counts, blank for a world with no replay
+        if counts in out:
+            out[counts] = out[counts].astype("Int64")
     rank = out["World"].map(lambda w: WORLD_ORDER.index(w) if w in WORLD_ORDER else 99)
     return out.assign(_r=rank).sort_values("_r", kind="stable").drop(columns="_r")
 

@@ -229,4 +229,8 @@ def test_suite_table_counts_clean_walks_and_sums_defects(tmp_path, capsys):
     assert blocks["sim replays"] == 2 and blocks["sim fell"] == 1
     assert blocks["sim goal error max (m)"] == pytest.approx(1.5)
     assert list(table["World"]) == ["flat", "blocks"]  # the suite's order
-    assert (d / "terrain_suite.md").read_text().count("| blocks |") == 1
+    md = (d / "terrain_suite.md").read_text()
+    assert md.count("| blocks |") == 1
+    # counts stay counts beside a world with no replay (flat here): 2 replays, 1 fell
+    line = next(x for x in md.splitlines() if x.startswith("| blocks |"))
+    assert "| 2 | 1 |" in line
