@@ -524,6 +524,8 @@ class CrawlGait(CSpaceTransitions, Gait):
 
         replans, banned = 0, set()
         history: list[_Undo] = []  # how to undo each step walked, the last one last
+        # a hand-made plan has no foothold indices to re-plan from (a planner's always has)
+        indexed = bool(np.all(plan.indices >= 0))
         i = 1
         while i < len(points):
             point = points[i]
@@ -551,7 +553,7 @@ class CrawlGait(CSpaceTransitions, Gait):
             if (
                 replan is not None
                 and replans < self.max_replans
-                and np.all(plan.indices >= 0)  # (a hand-made plan has no foothold indices)
+                and indexed
                 and not track.clean_since(undo.mark)
             ):
                 # re-plan from this step's stance; when there is no plan from there (a foot
@@ -587,10 +589,9 @@ class CrawlGait(CSpaceTransitions, Gait):
                     ]
                     i, replanned = at.i, True
                     break
-                else:
-                    flags.append(f"step {k}: limb {leg}'s move was not clean; no re-plan found")
                 if replanned:  # walk on from where the new plan starts
                     continue
+                flags.append(f"step {k}: limb {leg}'s move was not clean; no re-plan found")
             quats = quats.copy()
             quats[leg - 1] = land
             i += 1
