@@ -96,13 +96,9 @@ class MujocoSimulator(PhysicsReplay):
             fall_unplanned_load_s=fall_unplanned_load_s,
             stop_on_fall=stop_on_fall,
             slip_grace_s=slip_grace_s,
+            max_force=max_force,
+            solver_iterations=solver_iterations,
         )
-        if max_force is not None and not max_force > 0:
-            raise ConfigError(
-                f"sim.max_force={max_force}: must be > 0 (N or N m) or null for the URDF effort"
-            )
-        if int(solver_iterations) < 1:
-            raise ConfigError(f"sim.solver_iterations={solver_iterations}: must be >= 1")
         if int(noslip_iterations) < 0:
             raise ConfigError(f"sim.noslip_iterations={noslip_iterations}: must be >= 0")
         if integrator not in INTEGRATORS:
@@ -116,9 +112,8 @@ class MujocoSimulator(PhysicsReplay):
             )
         self.torsional_friction = float(torsional_friction)
         self.kp, self.kv, self.armature = float(kp), float(kv), float(armature)
-        self.max_force = None if max_force is None else float(max_force)
         self.integrator, self.cone = integrator, cone
-        self.impratio, self.solver_iterations = float(impratio), int(solver_iterations)
+        self.impratio = float(impratio)
         self.noslip_iterations = int(noslip_iterations)
         self.contact_timeconst = float(contact_timeconst)
         self.hfield_resolution = float(hfield_resolution)

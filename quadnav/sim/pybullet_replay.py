@@ -44,7 +44,7 @@ import numpy as np
 
 from quadnav.bullet import connect_direct
 from quadnav.bullet import pybullet as p
-from quadnav.errors import ConfigError, InputError
+from quadnav.errors import InputError
 from quadnav.sim.pybullet_world import load_world
 from quadnav.sim.replay import (  # noqa: F401  (re-exported: the measures' maths lived here)
     PhysicsReplay,
@@ -100,18 +100,12 @@ class PybulletSimulator(PhysicsReplay):
             fall_unplanned_load_s=fall_unplanned_load_s,
             stop_on_fall=stop_on_fall,
             slip_grace_s=slip_grace_s,
+            max_force=max_force,
+            solver_iterations=solver_iterations,
         )
-        if max_force is not None and not max_force > 0:
-            raise ConfigError(
-                f"sim.max_force={max_force}: must be > 0 (N or N m) or null for the URDF effort"
-            )
-        if int(solver_iterations) < 1:
-            raise ConfigError(f"sim.solver_iterations={solver_iterations}: must be >= 1")
         self.spinning_friction = float(spinning_friction)
         self.friction_anchor = bool(friction_anchor)
         self.position_gain, self.velocity_gain = float(position_gain), float(velocity_gain)
-        self.max_force = None if max_force is None else float(max_force)
-        self.solver_iterations = int(solver_iterations)
 
     # ---- the stage ----------------------------------------------------------------------------
     def _simulate(self, motion, world: World, robot) -> dict:

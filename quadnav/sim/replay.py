@@ -78,6 +78,8 @@ class PhysicsReplay(Simulator):
         fall_unplanned_load_s: float,
         stop_on_fall: bool,
         slip_grace_s: float,
+        max_force: float | None,
+        solver_iterations: int,
     ) -> None:
         require_positive(
             time_step=time_step, lateral_friction=lateral_friction, fall_tilt_deg=fall_tilt_deg
@@ -100,6 +102,14 @@ class PhysicsReplay(Simulator):
                 f"sim.fall_unplanned_load_frac={fall_unplanned_load_frac}: "
                 "must be in (0, 1] or null (off)"
             )
+        if max_force is not None and not max_force > 0:
+            raise ConfigError(
+                f"sim.max_force={max_force}: must be > 0 (N or N m) or null for the URDF effort"
+            )
+        if int(solver_iterations) < 1:
+            raise ConfigError(f"sim.solver_iterations={solver_iterations}: must be >= 1")
+        self.max_force = None if max_force is None else float(max_force)
+        self.solver_iterations = int(solver_iterations)
         self.time_step, self.gravity = float(time_step), float(gravity)
         self.lateral_friction = float(lateral_friction)
         self.settle_s, self.hold_s, self.drop_m = float(settle_s), float(hold_s), float(drop_m)

@@ -72,6 +72,8 @@ class LimbClearance:
         self.default_level = int(underside.level_of(np.zeros(1))[0])
 
     def _cells(self, xy: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        # GridMap.world_to_cell's rounding, but clipped where it raises: a limb near the
+        # map's edge reaches past it, and reads the edge's terrain there
         ny, nx = self.top.shape
         ix = np.rint((xy[..., 0] - self.origin[0]) / self.res).astype(np.int64)
         iy = np.rint((xy[..., 1] - self.origin[1]) / self.res).astype(np.int64)
