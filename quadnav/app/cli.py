@@ -22,12 +22,16 @@ log = logging.getLogger("quadnav")
 
 
 @hydra.main(config_path=str(CONF_DIR), config_name="config", version_base="1.3")
-def _app(cfg: DictConfig) -> dict | None:
+def _app(cfg: DictConfig) -> dict | float | None:
     from quadnav.app.runner import run
 
     hc = HydraConfig.get()
     out_dir = Path(hc.runtime.output_dir)
     multirun = hc.mode == RunMode.MULTIRUN
+    if cfg.get("tune") is not None:  # experiment=tune_steps: a job is a trial, returning a float
+        from quadnav.app.tuning import trial
+
+        return trial(cfg, out_dir)
     try:
         row = run(cfg, out_dir)
     except QuadnavError as exc:
