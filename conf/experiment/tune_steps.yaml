@@ -3,10 +3,12 @@
 # pip install ".[tune]"). One Hydra job is one trial: a weight setting run over the training set,
 # tune.worlds x tune.seeds, every run a terrain-suite run (experiment=terrain_suite's layouts and
 # poses; the maps and body paths come from the stage cache after the first trial). The job returns
-#   objective = success_rate - tune.time_weight * median_step_plan_s           (maximised)
-# over its runs: success_rate counts clean walks only (`success`); step_plan_s is a run's
-# step_search_s + replan_search_s. At 0.01 one more walk in 9 (+0.11) outweighs any time saved
-# within the 5 s search budget: success first, planning time as the tie-break.
+#   objective = success_rate - tune.expansion_weight * median_step_expansions     (maximised)
+# over its runs: success_rate counts clean walks only (`success`); the step search's expansions
+# stand for its planning time, as they do not move with the machine's load (the rows' times are
+# wall-clock: 4x apart on this shared 2-core machine for the same search). At 1e-6 a whole
+# 20,000-expansion budget costs 0.02, less than one walk more in 24 runs: success first, planning
+# effort as the tie-break (quadnav.io.tuning; the median step-plan time is reported beside it).
 #   quadnav experiment=tune_steps tune.n_jobs=2                 (20 trials x 9 runs, then the check)
 #   quadnav experiment=tune_steps hydra.sweeper.n_trials=40     (a longer study)
 # When the trials end, the best weights and the defaults run on the held-out seeds (the terrain
@@ -20,7 +22,7 @@ defaults:
 tune:
   worlds: [blocks, terraces, flat]   # the training worlds: the suite's hard ones (the rest walk 100 %)
   seeds: [100, 101, 102]             # training seeds (layouts, poses), none of the held-out ones
-  time_weight: 0.01                  # objective's weight of the median step-plan time (per second)
+  expansion_weight: 1.0e-6           # objective's weight of the median step expansions (per expansion)
   run_overrides: [experiment=terrain_suite]  # every run starts from these (then the job's overrides)
   n_jobs: 1                          # runs at once within a trial and in the held-out check (processes)
   held_out:

@@ -82,7 +82,7 @@ def trial(cfg: DictConfig, out_dir: Path) -> float:
     tune = cfg.tune
     base = run_overrides(tune, list(hc.overrides.task))
     rows = run_set(base, list(tune.worlds), list(tune.seeds), out_dir, int(tune.n_jobs))
-    result = tuning.score(rows, float(tune.time_weight))
+    result = tuning.score(rows, float(tune.expansion_weight))
     params = {str(k): OmegaConf.select(cfg, str(k)) for k in hc.sweeper.get("params") or {}}
     record = {"number": int(hc.job.num), "params": params, **result}
     record["run_rows"] = [tuning.run_summary(r) for r in rows]
@@ -116,7 +116,7 @@ def held_out_report(config: DictConfig, sweep_dir: Path, argv: list[str]) -> Pat
         "best_params": best,
         "held_out": held,
         "defaults_on_training": training,
-        "time_weight": float(tune.time_weight),
+        "expansion_weight": float(tune.expansion_weight),
         "worlds": list(tune.worlds),
         "seeds": list(tune.seeds),
         "held_out_worlds": worlds,
@@ -159,7 +159,7 @@ class TuneReport(Callback):
 
 
 class TrialProgress(Callback):
-    """``[tune] trial 3: objective 0.656 (6/9 walks, ...); best 0.700 (trial 1)`` per trial.
+    """``[tune] trial 3: objective 0.6656 (4/6 walks, ...); best 0.8331 (trial 1)`` per trial.
 
     Stands in for ``SweepProgress``, which ends a sweep with exit 1 when any run failed: in a
     tuning sweep a failed run is data (a low objective), not a failed sweep.
@@ -177,9 +177,9 @@ class TrialProgress(Callback):
         trials = tuning.read_trials(out_dir.parent)
         best = max(trials, key=lambda x: x["objective"])
         print(
-            f"[tune] trial {t['number']}: objective {t['objective']:.3f} ({t['successes']}/"
-            f"{t['runs']} walks, median step plan {t['median_step_plan_s']:.2f} s); best so far "
-            f"{best['objective']:.3f} (trial {best['number']})",
+            f"[tune] trial {t['number']}: objective {t['objective']:.4f} ({t['successes']}/"
+            f"{t['runs']} walks, median {t['median_step_expansions']:.0f} step expansions); "
+            f"best so far {best['objective']:.4f} (trial {best['number']})",
             file=self.stream,
             flush=True,
         )

@@ -5,10 +5,13 @@ files a tuning sweep leaves (``optimization_results.yaml`` from Hydra's Optuna s
 ``trial.json`` per trial, the held-out runs' ``result.json``). ``quadnav.app.tuning`` runs
 the trials and calls these.
 
-The objective, maximised: ``success_rate - time_weight * median_step_plan_s`` over a trial's
-training runs. ``success`` is the clean walk (nothing else counts), and one run more out of
-9 is worth 0.11, while a median step plan 1 s faster is worth 0.01 at the default weight: the
-time only decides between settings that walk equally often.
+The objective, maximised: ``success_rate - expansion_weight * median_step_expansions`` over a
+trial's training runs. ``success`` is the clean walk (nothing else counts); the step search's
+expansions stand for its planning time because they do not depend on the machine's load (the
+rows' ``step_search_s`` is wall-clock time, which on a shared 2-core machine varied 4x from one
+trial to the next for the same search). At the default 1e-6 per expansion a search's whole
+budget (20,000) is worth 0.02, less than one walk more in 24 runs: the planning effort only
+decides between settings that walk equally often. The median step-plan time is kept beside it.
 """
 
 from __future__ import annotations
@@ -37,26 +40,32 @@ def step_plan_s(row: dict[str, Any]) -> float | None:
     return float(first) + float(row.get("replan_search_s") or 0.0)
 
 
-def score(rows: Sequence[dict[str, Any]], time_weight: float) -> dict[str, Any]:
-    """Success rate, median step-plan time and the objective of a set of runs."""
+def _median(values: Iterable[float | None]) -> float:
+    # a run that never reached the step planner has no planning effort: left out, not a 0
+    known = [float(v) for v in values if v is not None]
+    return statistics.median(known) if known else 0.0
+
+
+def score(rows: Sequence[dict[str, Any]], expansion_weight: float) -> dict[str, Any]:
+    """Success rate, median step expansions and time, and the objective of a set of runs."""
     if not rows:
         raise ValueError("no runs to score: the training set (tune.worlds x tune.seeds) is empty")
     successes = sum(row.get("success") is True for row in rows)
-    times = [t for t in map(step_plan_s, rows) if t is not None]
-    median_s = statistics.median(times) if times else 0.0
+    expansions = _median(row.get("step_expansions") for row in rows)
     rate = successes / len(rows)
     return {
         "runs": len(rows),
         "successes": successes,
         "success_rate": rate,
-        "median_step_plan_s": median_s,
-        "objective": rate - time_weight * median_s,
+        "median_step_expansions": expansions,
+        "median_step_plan_s": _median(map(step_plan_s, rows)),
+        "objective": rate - expansion_weight * expansions,
     }
 
 
 def run_summary(row: dict[str, Any]) -> dict[str, Any]:
     """What trial.json keeps of one run (the run directory has the rest)."""
-    keys = ("world", "seed", "status", "success", "git_commit")
+    keys = ("world", "seed", "status", "success", "step_expansions", "git_commit")
     return {k: row.get(k) for k in keys} | {"step_plan_s": step_plan_s(row)}
 
 
@@ -83,23 +92,25 @@ def _short(key: str) -> str:
 
 
 def held_out_rows(
-    worlds: Iterable[str], default: Sequence[dict], tuned: Sequence[dict], time_weight: float
+    worlds: Iterable[str], default: Sequence[dict], tuned: Sequence[dict], weight: float
 ) -> tuple[list[str], int]:
     """The held-out table's lines (a row per world, then all), and the sign of tuned - default
     in the objective over all held-out runs (1: the tuned weights win, 0: a tie, -1: lose)."""
     lines = [
-        "| world | default success | tuned success | default median step plan (s) "
-        "| tuned median step plan (s) | default objective | tuned objective |",
-        "| --- | --- | --- | --- | --- | --- | --- |",
+        "| world | default walks | tuned walks | default median expansions | tuned median "
+        "expansions | default median step plan (s) | tuned median step plan (s) | default "
+        "objective | tuned objective |",
+        "| --- | --- | --- | --- | --- | --- | --- | --- | --- |",
     ]
     groups = [(w, _of(w, default), _of(w, tuned)) for w in worlds]
     groups.append(("**all**", list(default), list(tuned)))
     for name, d_rows, t_rows in groups:
-        d, t = score(d_rows, time_weight), score(t_rows, time_weight)
+        d, t = score(d_rows, weight), score(t_rows, weight)
         lines.append(
             f"| {name} | {d['successes']}/{d['runs']} | {t['successes']}/{t['runs']} "
-            f"| {d['median_step_plan_s']:.3f} | {t['median_step_plan_s']:.3f} "
-            f"| {d['objective']:.3f} | {t['objective']:.3f} |"
+            f"| {d['median_step_expansions']:.0f} | {t['median_step_expansions']:.0f} "
+            f"| {d['median_step_plan_s']:.2f} | {t['median_step_plan_s']:.2f} "
+            f"| {d['objective']:.4f} | {t['objective']:.4f} |"
         )
     return lines, (t["objective"] > d["objective"]) - (t["objective"] < d["objective"])
 
@@ -113,10 +124,10 @@ def write_table(sweep_dir: Path, report: dict[str, Any]) -> Path:
 
     ``report`` holds ``defaults`` (tuned key -> default value), ``best_params``, ``held_out``
     (``{"default": rows, "tuned": rows}``), ``defaults_on_training`` (rows or None),
-    ``time_weight``, ``worlds``, ``seeds``, ``held_out_worlds``, ``held_out_seeds``,
+    ``expansion_weight``, ``worlds``, ``seeds``, ``held_out_worlds``, ``held_out_seeds``,
     ``command``, ``commit``, ``wall_s`` and ``held_out_wall_s``.
     """
-    w = report["time_weight"]
+    w = report["expansion_weight"]
     trials = read_trials(sweep_dir)
     keys = list(report["defaults"])
     best = report["best_params"]
@@ -124,10 +135,12 @@ def write_table(sweep_dir: Path, report: dict[str, Any]) -> Path:
         f"<!-- written by quadnav.io.tuning from {sweep_dir}; quadnav at {report['commit']} -->",
         "# Tuning the step planner's weights (`experiment=tune_steps`)",
         "",
-        f"Objective, maximised: `success_rate - {w} * median_step_plan_s` over a trial's training "
-        f"runs: {', '.join(report['worlds'])} x seeds {report['seeds']} "
-        f"({len(report['worlds']) * len(report['seeds'])} runs, clean walks only; the step plan "
-        "time is `step_search_s + replan_search_s`). Success first, time as the tie-break.",
+        f"Objective, maximised: `success_rate - {w:g} * median_step_expansions` over a trial's "
+        f"training runs: {', '.join(report['worlds'])} x seeds {report['seeds']} "
+        f"({len(report['worlds']) * len(report['seeds'])} runs). Success counts clean walks only; "
+        "the step search's expansions stand for its time (wall-clock times move with the "
+        "machine's load; the median step-plan time, `step_search_s + replan_search_s`, is shown "
+        "beside them). Success first, planning effort as the tie-break.",
         "",
         f"{len(trials)} trials in {report['wall_s'] / 60:.1f} min, then the held-out check in "
         f"{report['held_out_wall_s'] / 60:.1f} min:",
@@ -157,20 +170,23 @@ def write_table(sweep_dir: Path, report: dict[str, Any]) -> Path:
         best_trial = max(trials, key=lambda t: t["objective"]) if trials else None
         lines += [
             "",
-            f"On the training runs the defaults score {d['objective']:.3f} "
-            f"({d['successes']}/{d['runs']} walks, median step plan "
-            f"{d['median_step_plan_s']:.3f} s)"
-            + (f"; the best trial {best_trial['objective']:.3f}." if best_trial else "."),
+            f"On the training runs the defaults score {d['objective']:.4f} "
+            f"({d['successes']}/{d['runs']} walks, median expansions "
+            f"{d['median_step_expansions']:.0f})"
+            + (f"; the best trial {best_trial['objective']:.4f}." if best_trial else "."),
         ]
     lines += ["", "## Every trial (training runs)", ""]
     names = " | ".join(f"`{_short(k)}`" for k in keys)
-    lines.append(f"| trial | {names} | walks | median step plan (s) | objective |")
-    lines.append("| --- " * (len(keys) + 4) + "|")
+    lines.append(
+        f"| trial | {names} | walks | median expansions | median step plan (s) | objective |"
+    )
+    lines.append("| --- " * (len(keys) + 5) + "|")
     for t in trials:
         cells = [_fmt(t["params"].get(k)) for k in keys]
         lines.append(
             f"| {t['number']} | " + " | ".join(cells) + f" | {t['successes']}/{t['runs']} "
-            f"| {t['median_step_plan_s']:.3f} | {t['objective']:.3f} |"
+            f"| {t['median_step_expansions']:.0f} | {t['median_step_plan_s']:.2f} "
+            f"| {t['objective']:.4f} |"
         )
     path = Path(sweep_dir) / TABLE_FILE
     path.write_text("\n".join(lines) + "\n")
