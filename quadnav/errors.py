@@ -61,6 +61,8 @@ def missing_dependency(exc: BaseException, context: str = "") -> MissingDependen
     """
     seen: BaseException | None = exc
     while seen is not None:
+        if isinstance(seen, MissingDependency):  # already says what and where (a data package)
+            return seen
         if isinstance(seen, ModuleNotFoundError):
             # trimesh re-raises a deferred import error from its arguments only, so the
             # module's name may be in the message alone

@@ -3,7 +3,8 @@
 A spec file looks like::
 
     name: robosimian
-    urdf: robosimian.urdf          # relative to the YAML, absolute, or pybullet_data://a1/a1.urdf
+    urdf: robosimian.urdf          # relative to the YAML, absolute, pybullet_data://a1/a1.urdf
+                                   # or example_robot_data://go1_description/urdf/go1.urdf
     torso_link: torso
     foot_radius: 0.05
     nominal_height: 0.65
@@ -32,10 +33,10 @@ import yaml
 
 from quadnav.errors import InputError
 from quadnav.paths import ROBOTS_DIR
+from quadnav.robot.package_paths import resolve_spec_urdf
 from quadnav.robot.spec import LimbSpec, RobotSpec
 from quadnav.robot.urdf import MOVABLE, Urdf, read_urdf
 
-PYBULLET_DATA = "pybullet_data://"
 # optional lengths (m) the planner and gait configs take when theirs are null
 SCALE_KEYS = ("step_length", "stability_target", "step_height", "vertical_range", "support_margin")
 
@@ -62,15 +63,6 @@ def spec_path(spec: str | Path) -> Path:
     if p.is_dir():
         return p / "robot.yaml"
     return ROBOTS_DIR / str(spec) / "robot.yaml"
-
-
-def resolve_urdf(text: str, yaml_file: Path) -> Path:
-    if text.startswith(PYBULLET_DATA):
-        import pybullet_data
-
-        return Path(pybullet_data.getDataPath()) / text[len(PYBULLET_DATA) :]
-    p = Path(text).expanduser()
-    return p if p.is_absolute() else (yaml_file.parent / p)
 
 
 def _need(raw: dict, key: str, file: Path):
@@ -104,7 +96,7 @@ def load_robot_file(spec: str | Path) -> RobotFile:
         ) from exc
     if not isinstance(raw, dict):
         raise InputError(f"robot spec {file}: expected a mapping of keys")
-    urdf_path = resolve_urdf(str(_need(raw, "urdf", file)), file)
+    urdf_path = resolve_spec_urdf(str(_need(raw, "urdf", file)), file)
     try:
         urdf = read_urdf(urdf_path)
     except InputError as exc:

@@ -14,9 +14,13 @@ import numpy as np
 import trimesh
 
 from quadnav.errors import InputError
+from quadnav.robot.package_paths import resolve_package_uri
 from quadnav.robot.transforms import make_transform
 
 MOVABLE = ("revolute", "continuous")
+# the kinematics turn joints about an axis and nothing else: a joint that slides or floats
+# read as fixed would give a robot that looks right and moves wrong, so it is refused
+JOINT_TYPES = (*MOVABLE, "fixed")
 
 
 @dataclass(frozen=True, eq=False)
@@ -129,7 +133,7 @@ def _shape(elem: ET.Element, base: Path, where: str) -> Shape | None:
         return Shape("sphere", origin, (r,)) if r > 0 else None
     if g.tag == "mesh":
         filename = g.get("filename", "")
-        file = (base / filename.replace("package://", "")).resolve()
+        file = resolve_package_uri(filename, base, where)
         if not file.exists():
             raise InputError(f"{where}: mesh file {file} does not exist")
         scale = np.array(_floats(g.get("scale"), 3, 1.0, where + " mesh scale"))
@@ -185,6 +189,12 @@ def read_urdf(path: str | Path) -> Urdf:
             axis = np.array([1.0, 0.0, 0.0])
         limit = j.find("limit")
         jtype = j.get("type", "")
+        if jtype not in JOINT_TYPES:
+            raise InputError(
+                f"{where}: type {jtype!r} is not supported: quadnav's kinematics handle "
+                f"{', '.join(JOINT_TYPES)} joints only (a prismatic, planar or floating joint "
+                "cannot be read as fixed)"
+            )
         lower, upper = -np.inf, np.inf
         if jtype == "revolute" and limit is not None and limit.get("lower") is not None:
             lower, upper = float(limit.get("lower")), float(limit.get("upper", 0))
