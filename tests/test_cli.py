@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import time
 
 import pytest
 from quadnav_cli import run_cli
@@ -59,9 +60,11 @@ def test_a_mesh_with_a_nan_vertex_is_refused_naming_world_path(tmp_path):
 @pytest.mark.slow
 def test_maps_run_writes_the_run_directory(tmp_path):
     out = tmp_path / "run"
+    began = time.perf_counter()
     proc = run_cli(
         "world=step", "heightmap.resolution=0.05", "stop_after=maps", f"hydra.run.dir={out}"
     )
+    elapsed = time.perf_counter() - began
     assert proc.returncode == 0, proc.stderr
     for name in ("height", "gradient", "cost", "scatter"):
         assert (out / "maps" / f"{name}.pkl").is_file()
@@ -73,20 +76,23 @@ def test_maps_run_writes_the_run_directory(tmp_path):
         and row["complete"]
         and row["world"] == "step"
     )
-    assert row["map_build_s"] > 0 and row["hl_search_s"] is None  # later stages not run
+    assert row["hl_search_s"] is None  # later stages not run
+    assert 0 < row["map_build_s"] < elapsed  # seconds, a part of the process's
 
 
 def test_unreachable_goal_is_a_status_not_a_crash(tmp_path):
     """A goal beside a 0.8 m box, its feet on the box: the run ends with a status and exit 1,
     the row is written. (A goal inside the box is bad input, refused before any work.)"""
     out = tmp_path / "run"
+    began = time.perf_counter()
     proc = run_cli(
         "world=obstacle", "world.goal=[4.0,1.4,0.0]", "stop_after=body", f"hydra.run.dir={out}"
     )
+    elapsed = time.perf_counter() - began
     assert proc.returncode == 1, proc.stderr
     row = json.loads((out / "result.json").read_text())
     assert row["status"] in ("invalid_goal", "no_body_path") and row["failed_stage"] == "body"
-    assert row["message"] and row["map_build_s"] > 0
+    assert row["message"] and 0 < row["map_build_s"] < elapsed
     assert "Traceback" not in proc.stderr
 
 

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import time
+
 import pytest
 
 from quadnav.app import runner
@@ -26,13 +28,16 @@ def test_a_step_made_infeasible_is_replanned_not_walked(cfg_factory, tmp_path):
     bad = int(sabotaged.indices[k + 1, leg - 1])
 
     cfg = cfg_factory(*SHORT_FLAT, SABOTAGED)
+    began = time.perf_counter()
     row = runner.run(cfg, tmp_path / "closed", skip_complete=False)
+    elapsed = time.perf_counter() - began
     assert row["status"] == "ok", row.get("message")
     assert row["success"] is True and row["ik_failures"] == 0
     # the trouble shows two steps later (the others cannot move while that foot is out of
     # place); no plan exists from those stances, so the loop backs up to the bad step itself
     assert 1 <= row["step_replans"] <= 4
-    assert row["replan_search_s"] > 0
+    # the re-plans' own search seconds: part of the run's, beside the first plan's
+    assert 0 < row["replan_search_s"] < elapsed - row["step_search_s"]
     # plan.pkl holds the plan walked: the same first k steps, then never that landing
     walked_plan = pickles.load(tmp_path / "closed" / "plan.pkl")["footsteps"]
     assert (walked_plan.indices[: k + 1] == sabotaged.indices[: k + 1]).all()

@@ -121,7 +121,8 @@ def test_with_report_rows_and_plots(tmp_path):
     assert main([str(d), "--with-report", "--plots"]) == 0
     table = pd.read_csv(d / "table.csv")
     report = table[table["source"] == "report"]
-    assert list(report["World"]) == ["flat", "fractal"] or len(report) == 3
+    # all three of the report's worlds, in its order (not only the two that were run)
+    assert list(report["World"]) == ["flat", "obstacle", "fractal"]
     assert report[report["World"] == "fractal"]["IK failures"].iloc[0] == 113
     for name in ("search_time.png", "success_rate.png"):
         assert (d / name).stat().st_size > 1000

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+import time
 
 import numpy as np
 import pytest
@@ -73,11 +74,14 @@ def test_walled_goal_is_no_body_path(walled_maps):
     region = (0.0, 0.0, 4.5, 4.0)
     start, goal = (1.0, 2.0, 0.0), (3.0, 2.0, 0.0)
     for heuristic in HEURISTICS:
+        began = time.perf_counter()
         with pytest.raises(StageFailure) as info:
             AStarBodyPlanner(heuristic=heuristic).plan(walled_maps, region, BASE, start, goal)
+        elapsed = time.perf_counter() - began
         assert info.value.status == "no_body_path"
         assert "cut off" in info.value.message
-        assert info.value.metrics["hl_search_s"] >= 0
+        # the failed search's own time, in seconds: inside the call's
+        assert 0 < info.value.metrics["hl_search_s"] <= elapsed
     # the budgets end a search that could go on
     with pytest.raises(StageFailure, match="max_expansions=50") as info:
         AStarBodyPlanner(heuristic="report", max_expansions=50).plan(

@@ -78,4 +78,8 @@ def test_built_in_worlds(name):
     path = OmplBodyPlanner(seed=0).plan(maps, world.region, BASE, world.start, world.goal)
     assert_valid(maps, path, world.start, world.goal)
     assert np.all(feet_heights(maps, path.poses) < np.nanmin(maps.height.data) + 0.2)
-    assert path.length_m >= math.dist(world.start[:2], world.goal[:2]) - 1e-9
+    straight = math.dist(world.start[:2], world.goal[:2])
+    if name == "flat":  # simplified to the straight line
+        assert path.length_m == pytest.approx(straight, rel=1e-6)
+    else:  # around box_a (7.63 m at seed 0), and simplified: no wandering
+        assert straight * 1.02 < path.length_m < straight * 1.25

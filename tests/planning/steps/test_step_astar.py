@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import time
+
 import numpy as np
 import pytest
 from step_fixtures import BASE, flat_maps, make_reach, make_robot, straight_path
@@ -145,12 +147,14 @@ def test_a_foothold_out_of_a_legs_vertical_reach_is_rejected(robot, reach):
 def test_unreachable_goal_ends_with_no_step_plan_inside_the_budget(robot, reach):
     maps = flat_maps(obstacle=(1.5, -1.5, 3.0, 1.5))  # an untraversable band across the whole map
     planner = AStarStepPlanner(max_expansions=1500)
+    began = time.perf_counter()
     with pytest.raises(StageFailure) as info:
         planner.plan(maps, straight_path(), robot, reach, (0, 0, 0), (4, 0, 0))
+    elapsed = time.perf_counter() - began
     failure = info.value
     assert failure.status == "no_step_plan"
     assert 0 < failure.metrics["step_expansions"] <= 1500
-    assert failure.metrics["step_search_s"] > 0
+    assert 0 < failure.metrics["step_search_s"] <= elapsed  # seconds, the search's own
     assert "goal" in failure.message
 
 

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import time
+
 import numpy as np
 import pytest
 from hydra.core.global_hydra import GlobalHydra
@@ -129,11 +131,13 @@ def test_pipeline_writes_the_step_metrics(tmp_path):
     cfg = _compose("world=flat", "stop_after=steps")
     from quadnav.app import runner
 
+    began = time.perf_counter()
     row = runner.run(cfg, tmp_path / "run")
+    elapsed = time.perf_counter() - began
     assert row["status"] == "stopped", row["message"]  # (stop_after: planned, not walked)
-    assert (
-        row["n_steps"] > 0 and row["step_expansions"] >= row["n_steps"] and row["step_search_s"] > 0
-    )
+    assert row["n_steps"] > 0 and row["step_expansions"] >= row["n_steps"]
+    # seconds, a part of the run's: the maps and the body path took some of it too
+    assert 0 < row["step_search_s"] < elapsed - row["map_build_s"] - row["hl_search_s"]
     assert (tmp_path / "run" / "plan.pkl").exists()
 
 

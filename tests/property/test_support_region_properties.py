@@ -1,0 +1,105 @@
+"""Properties and known answers of the torso-shift target (``gait/support_region.py``)."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+import shapely
+from hypothesis import assume, given, settings
+from hypothesis import strategies as st
+
+from quadnav.gait.support_region import polygon_of, stability_margins, torso_target
+
+FAST = settings(max_examples=60, deadline=None, database=None)
+BASE = np.array([[0.67, 0.61], [0.67, -0.61], [-0.67, -0.61], [-0.67, 0.61]])  # robosimian's
+FAR = np.full(4, 1e3)  # range radii so large the circles contain everything
+
+
+def _incircle(tri: np.ndarray) -> tuple[np.ndarray, float]:
+    """Incentre and inradius of a triangle ``(3, 2)``."""
+    a = np.linalg.norm(tri[1] - tri[2])
+    b = np.linalg.norm(tri[0] - tri[2])
+    c = np.linalg.norm(tri[0] - tri[1])
+    centre = (a * tri[0] + b * tri[1] + c * tri[2]) / (a + b + c)
+    s = 0.5 * (a + b + c)
+    area = math.sqrt(max(s * (s - a) * (s - b) * (s - c), 0.0))
+    return centre, area / s
+
+
+coord = st.floats(-1.5, 1.5, allow_subnormal=False)
+
+
+@FAST
+@given(
+    feet=st.lists(st.tuples(coord, coord), min_size=4, max_size=4),
+    leg=st.integers(1, 4),
+    fraction=st.floats(0.05, 0.8),
+)
+def test_the_support_triangle_shrinks_by_exactly_the_margin(feet, leg, fraction):
+    """With circles that do not bind, the region is the triangle of the three staying feet
+    moved in by ``margin``: every corner exactly ``margin`` inside, and the triangle shrunk
+    about its incentre by (r - margin) / r (r the inradius), area and centroid alike."""
+    before = np.column_stack([np.array(feet), np.zeros(4)])
+    stay = [k for k in range(4) if k != leg - 1]
+    tri = before[stay, :2]
+    centre, r = _incircle(tri)
+    assume(r > 0.05)
+    margin = fraction * r
+    target = torso_target(before, before, leg, 0.0, BASE, FAR, margin=margin)
+    assert not target.empty
+    corners = np.array(target.region.exterior.coords[:-1])
+    np.testing.assert_allclose(stability_margins(corners, polygon_of(tri)), margin, atol=1e-9)
+    k = (r - margin) / r
+    assert target.region.area == pytest.approx(polygon_of(tri).area * k * k, rel=1e-9)
+    np.testing.assert_allclose(target.xy, centre + k * (tri.mean(0) - centre), atol=1e-9)
+    # no margin: the whole triangle, its centroid the feet's mean
+    plain = torso_target(before, before, leg, 0.0, BASE, FAR)
+    assert plain.region.area == pytest.approx(polygon_of(tri).area, rel=1e-12)
+    np.testing.assert_allclose(plain.xy, tri.mean(0), atol=1e-9)
+
+
+def _segment_centroid(radius: float, h: float) -> float:
+    """Distance from a circle's centre to the centroid of its part beyond a chord ``h`` away."""
+    area = radius**2 * math.acos(h / radius) - h * math.sqrt(radius**2 - h**2)
+    return 2.0 / 3.0 * (radius**2 - h**2) ** 1.5 / area
+
+
+@pytest.mark.parametrize("margin", [0.0, 0.05, 0.1])
+def test_range_circles_that_reach_the_triangles_edge_make_the_margin_matter(margin):
+    """Feet at robosimian's base state, the back-right limb about to step: the support
+    triangle FL, FR, BL has its long edge FR-BL through the torso's centre, where all five
+    range circles are centred (feet at their base state, the landing where the foot is).
+    With radius 0.2 m the circles reach far beyond that edge and nowhere near the other two,
+    so the region is the circle's part at least ``margin`` inside that edge: a half disc at
+    margin 0, a circular segment above a chord ``margin`` away otherwise, its centroid
+    ``_segment_centroid`` along the edge's inward normal (32-gon circles: within 2 mm)."""
+    before = np.column_stack([BASE, np.zeros(4)])
+    target = torso_target(before, before, 3, 0.0, BASE, np.full(4, 0.2), margin=margin)
+    assert not target.empty
+    edge = BASE[3] - BASE[1]  # FR -> BL
+    inward = np.array([edge[1], -edge[0]]) / np.linalg.norm(edge)  # towards FL
+    assert inward @ (BASE[0] - BASE[1]) > 0
+    expected = 4 * 0.2 / (3 * math.pi) if margin == 0 else _segment_centroid(0.2, margin)
+    np.testing.assert_allclose(target.xy, expected * inward, atol=2e-3)
+    # the region keeps the margin from the edge and reaches it when the margin is 0
+    corners = np.array(target.region.exterior.coords)
+    assert (corners @ inward).min() == pytest.approx(margin, abs=1e-9)
+    assert target.region.area < shapely.Point(0, 0).buffer(0.2).area / 2 + 1e-9
+
+
+@FAST
+@given(points=st.lists(st.tuples(coord, coord), min_size=1, max_size=20))
+def test_stability_margin_is_the_signed_distance_to_the_triangles_edges(points):
+    tri = np.array([[0.0, 0.0], [1.0, 0.0], [0.0, 1.0]])
+    p = np.array(points)
+    got = stability_margins(p, polygon_of(tri))
+    eps = 1e-9  # closer to an edge than this, the sign is rounding's
+    inside = (p[:, 0] > eps) & (p[:, 1] > eps) & (p.sum(1) < 1 - eps)
+    outside = (p[:, 0] < -eps) | (p[:, 1] < -eps) | (p.sum(1) > 1 + eps)
+    assert np.all(got[inside] > 0) and np.all(got[outside] < 0)
+    edge_distance = np.minimum(np.minimum(p[:, 0], p[:, 1]), (1 - p.sum(1)) / math.sqrt(2))
+    np.testing.assert_allclose(got[inside], edge_distance[inside], atol=1e-9)
+    # on an edge (to rounding): 0 either way
+    np.testing.assert_allclose(got[~inside & ~outside], 0.0, atol=1e-9)
