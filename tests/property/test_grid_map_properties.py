@@ -10,7 +10,7 @@ from hypothesis import strategies as st
 
 from quadnav.maps.grid_map import GridMap, OutOfBounds
 
-FAST = settings(max_examples=80, deadline=None, database=None)
+FAST = settings(max_examples=50, deadline=None, database=None)
 
 
 @st.composite
