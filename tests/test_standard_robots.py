@@ -29,7 +29,7 @@ HAVE_ROBOT_DATA = bool(list(metadata.distributions(name="example-robot-data")))
 NEEDS_ROBOT_DATA = pytest.mark.skipif(
     not HAVE_ROBOT_DATA, reason="example-robot-data is not installed (pip install '.[robots]')"
 )
-STANDARD = ["go1", "go2", "anymal_c"]
+STANDARD = ["go1", "go2", "anymal_c", "solo12", "hyq"]
 
 SHORT_FLAT = (
     "world=flat",
