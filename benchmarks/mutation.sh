@@ -50,8 +50,9 @@ tests_of() {  # GROUP -> the fast tests that are about it (not the crawl's, the 
   # only in passing)
   case $1 in
     maps) echo "tests/maps tests/property" ;;
-    # (the OMPL wall test, about gait/cspace.py, is timed and fails now and then on a busy machine)
-    gait) echo "tests/gait/test_gait_geometry.py tests/gait/test_cspace_swing.py tests/property
+    # (not the OMPL tests of gait/cspace.py: time-limited, they fail now and then on a busy
+    # machine, and mutmut then stops at its clean run)
+    gait) echo "tests/gait/test_gait_geometry.py tests/property
       --deselect tests/gait/test_gait_geometry.py::test_joint_space_planner_goes_around_a_wall" ;;
     kinematics) echo "tests/robot/test_kinematics.py tests/robot/test_ik_batch.py tests/property" ;;
     pickles) echo "tests/maps/test_map_pickles.py tests/property" ;;
@@ -84,7 +85,7 @@ for group in "${groups[@]}"; do
   nice -n 15 mutmut run --max-children "$jobs" >"mutmut-$group.log" 2>&1 || true
   tail -n 3 "mutmut-$group.log"
   mutmut results --all true >"results-$group.txt" 2>&1 || true
-  # per file: killed (incl. timeouts), survived, other (no tests, suspicious, ...)
+  # per file: killed (with timeouts) and not killed (survived, or no test calls it)
   python3 - "$group" "$(($(date +%s) - start))" <<'EOF'
 import collections, re, sys
 group, seconds = sys.argv[1], sys.argv[2]
@@ -95,10 +96,9 @@ for line in open(f"results-{group}.txt"):
         counts[re.split(r"\.x(?:_|ǁ)", name)[0]][status.strip()] += 1
 for module, c in sorted(counts.items()):
     killed = c["killed"] + c["timeout"]
-    survived = c["survived"]
-    other = sum(c.values()) - killed - survived
-    score = 100 * killed / max(killed + survived, 1)
-    print(f"{module}: {killed} killed, {survived} survived, {other} other {dict(c)}, "
-          f"{score:.1f}% ({seconds} s for the group)")
+    alive = c["survived"] + c["no tests"] + c["suspicious"]
+    score = 100 * killed / max(killed + alive, 1)
+    print(f"{module}: {killed} killed, {alive} not ({c['no tests']} of them no test), "
+          f"{score:.1f}% ({dict(c)}; {seconds} s for the group)")
 EOF
 done
