@@ -28,7 +28,7 @@ from quadnav.pipeline import Components, RunSettings, RunState
 Overrides = Mapping[str, Any] | Sequence[str]
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, repr=False)
 class Result:
     """One run: its row (``result.json``), its run directory and what each stage made.
 
@@ -38,6 +38,14 @@ class Result:
     row: dict[str, Any]
     out_dir: Path
     state: RunState
+
+    def __repr__(self) -> str:
+        # one line: the default repr prints every map and motion array, pages of them in a
+        # notebook cell that ends with `result`
+        return (
+            f"Result(world={self.row.get('world')!r}, robot={self.row.get('robot')!r}, "
+            f"status={self.status!r}, success={self.success}, out_dir='{self.out_dir}')"
+        )
 
     @property
     def success(self) -> bool:

@@ -40,6 +40,11 @@ def test_stages_called_one_by_one_match_the_whole_chain(tmp_path):
     np.testing.assert_array_equal(maps.cost.data, whole.maps.cost.data)
     np.testing.assert_allclose(body.poses, whole.body_path.poses)
     assert steps.n_steps == whole.footsteps.n_steps == whole.row["n_steps"] > 0
+    # a one-line repr (a notebook cell ending in `result` shows this, not every array)
+    assert repr(whole) == (
+        f"Result(world='step', robot='robosimian', status='stopped', success=False, "
+        f"out_dir='{tmp_path / 'run'}')"
+    )
     # and the Result's own pointers into the run directory
     assert whole.trace_path.is_file() and whole.trace_path.stat().st_size > 0
     assert [p.name for p in whole.figures] == ["cost_map.png"]  # no motion: no motion figures
