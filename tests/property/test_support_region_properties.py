@@ -10,7 +10,12 @@ import shapely
 from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
-from quadnav.gait.support_region import polygon_of, stability_margins, torso_target
+from quadnav.gait.support_region import (
+    plane_offsets,
+    polygon_of,
+    stability_margins,
+    torso_target,
+)
 
 FAST = settings(max_examples=60, deadline=None, database=None)
 BASE = np.array([[0.67, 0.61], [0.67, -0.61], [-0.67, -0.61], [-0.67, 0.61]])  # robosimian's
@@ -103,3 +108,55 @@ def test_stability_margin_is_the_signed_distance_to_the_triangles_edges(points):
     np.testing.assert_allclose(got[inside], edge_distance[inside], atol=1e-9)
     # on an edge (to rounding): 0 either way
     np.testing.assert_allclose(got[~inside & ~outside], 0.0, atol=1e-9)
+
+
+point3 = st.tuples(coord, coord, st.floats(-0.5, 0.5, allow_subnormal=False))
+
+
+@FAST
+@given(
+    slope=st.tuples(st.floats(-1, 1), st.floats(-1, 1)),
+    offset=st.floats(-2, 2),
+    xy=st.lists(st.tuples(coord, coord), min_size=3, max_size=6, unique=True),
+    max_tilt=st.floats(0.0, 1.2),
+)
+def test_plane_offsets_are_what_is_left_after_the_tilt_the_torso_may_take(
+    slope, offset, xy, max_tilt
+):
+    """Feet on a plane: nothing is left if the plane tilts less than ``max_tilt``; if it
+    tilts more, each foot keeps its height above the plane clipped to that tilt, the
+    same one whichever constant is added to every height."""
+    xy = np.array(xy)
+    a = np.column_stack([xy[:, 0] - xy[:, 0].mean(), xy[:, 1] - xy[:, 1].mean()])
+    assume(np.linalg.matrix_rank(a) == 2 and np.linalg.svd(a, compute_uv=False).min() > 0.05)
+    g = np.array(slope)
+    feet = np.column_stack([xy, xy @ g + offset])
+    got = plane_offsets(feet, max_tilt)
+    tilt, limit = float(np.hypot(*g)), float(np.tan(max_tilt))
+    clipped = g if tilt <= limit else g * limit / tilt
+    np.testing.assert_allclose(got, a @ (g - clipped), atol=1e-9)
+    np.testing.assert_allclose(plane_offsets(feet + [0.0, 0.0, 3.0], max_tilt), got, atol=1e-9)
+    assert abs(got.sum()) < 1e-9  # heights measured from the feet's mean
+    # two feet: no plane, the heights from their mean
+    np.testing.assert_allclose(plane_offsets(feet[:2], max_tilt), feet[:2, 2] - feet[:2, 2].mean())
+
+
+@FAST
+@given(
+    feet=st.lists(point3, min_size=4, max_size=4),
+    landings=st.lists(point3, min_size=1, max_size=6),
+    max_tilt=st.floats(0.0, 1.2),
+)
+def test_the_step_planners_plane_offsets_are_the_gaits(feet, landings, max_tilt):
+    """``planning.steps.validity.plane_offsets_moved`` (one 2x2 solve per landing, the step
+    search's inner loop) gives the gait's ``plane_offsets`` of the five points."""
+    from quadnav.planning.steps.validity import plane_offsets_moved
+
+    feet, landings = np.array(feet), np.array(landings)
+    five = [np.vstack([feet, c]) for c in landings]
+    for pts in five:
+        a = pts[:, :2] - pts[:, :2].mean(0)
+        assume(np.linalg.svd(a, compute_uv=False).min() > 0.05)  # not (nearly) on a line
+    got = plane_offsets_moved(feet, landings, max_tilt)
+    expected = np.array([plane_offsets(pts, max_tilt) for pts in five])
+    np.testing.assert_allclose(got, expected, atol=1e-7)

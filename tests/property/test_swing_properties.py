@@ -121,3 +121,15 @@ def test_the_lift_clears_the_ground_and_the_apex_within_its_bound(
         assert lift == pytest.approx(max(need - top, 0.0), abs=1e-12)
     else:
         assert lift == pytest.approx(max(max_height, 0.0))
+
+
+def test_integer_footholds_and_times_are_taken_as_metres_and_fractions():
+    """Plain integer lists work: the arc is computed in floats (an integer array would
+    truncate the lift, or refuse it)."""
+    arc = swing_arc([0, 0, 0], [2, 0, 0], 0.5, [0, 1])
+    np.testing.assert_array_equal(arc, [[0.0, 0.0, 0.0], [2.0, 0.0, 0.0]])
+    mid = swing_arc([0, 0, 0], [2, 0, 0], 0.25, [0.5])
+    np.testing.assert_allclose(mid, [[1.0, 0.0, 0.25]])
+    points, phase = lifted_arc(np.array([0, 0, 0]), np.array([1, 0, 0]), 1, np.array([0, 1]))
+    np.testing.assert_array_equal(points, [[0.0, 0.0, 0.0], [1.0, 0.0, 0.0]])
+    assert phase.tolist() == [LIFT, LOWER] and phase.dtype == np.int8
