@@ -15,7 +15,7 @@ import pytest
 from omegaconf import OmegaConf
 from quadnav_cli import run_cli
 
-from quadnav.io.tuning import TABLE_FILE, score
+from quadnav.io.tuning import TABLE_FILE, score, verdict
 from quadnav.paths import CONF_DIR
 
 WEIGHTS = ("w_x", "w_y", "w_c", "w_stability", "w_h")
@@ -84,3 +84,19 @@ def test_tune_steps_runs_optuna_trials_and_reports_the_best(tmp_path):
     table = (sweep / TABLE_FILE).read_text()
     assert "| `planner.steps.w_x` | 20 |" in table  # the default beside the tuned value
     assert "| flat | " in table and "On the held-out seeds the tuned weights" in table
+
+    # the table again from the sweep directory alone: the finished runs skip themselves
+    (sweep / TABLE_FILE).unlink()
+    before = (sweep / "held_out/tuned/flat,seed=1/result.json").stat().st_mtime_ns
+    again = run_cli(str(sweep), module="quadnav.app.tuning", timeout=120)
+    assert again.returncode == 0, again.stderr[-3000:]
+    assert (sweep / TABLE_FILE).read_text().startswith(table.split("\n", 1)[0])
+    assert (sweep / "held_out/tuned/flat,seed=1/result.json").stat().st_mtime_ns == before
+
+
+def test_verdict_says_a_tie_in_walks_is_no_win():
+    d = {"successes": 6, "runs": 9, "median_step_expansions": 542.0}
+    assert "do **not** walk more often" in verdict(d, {**d, "median_step_expansions": 280.0})
+    assert "do **not** beat" in verdict(d, {**d, "median_step_expansions": 900.0})
+    assert verdict(d, {**d, "successes": 7}).startswith("the tuned weights beat")
+    assert "do **not** beat" in verdict(d, {**d, "successes": 5, "median_step_expansions": 1.0})

@@ -90,16 +90,25 @@ def trial(cfg: DictConfig, out_dir: Path) -> float:
     return float(result["objective"])
 
 
-def held_out_report(config: DictConfig, sweep_dir: Path, argv: list[str]) -> Path:
-    """Run the defaults and the best weights on the held-out seeds; write ``tune_steps.md``."""
-    tune = config.tune
-    best = tuning.read_best(sweep_dir)["best_params"]
+def sweep_facts(config: DictConfig) -> dict[str, Any]:
+    """What the held-out check needs of the sweep's config, as plain values (kept in
+    ``.tune.json``: Hydra's Optuna sweeper saves no ``multirun.yaml``)."""
     keys = [str(k) for k in config.hydra.sweeper.params]
-    defaults = {k: OmegaConf.select(config, k) for k in keys}
-    base = run_overrides(tune, list(config.hydra.overrides.task))
+    return {
+        "tune": OmegaConf.to_container(config.tune, resolve=True),
+        "defaults": {k: OmegaConf.select(config, k) for k in keys},  # the sweep's base values
+        "task": list(config.hydra.overrides.task),
+    }
+
+
+def held_out_report(sweep_dir: Path) -> Path:
+    """Run the defaults and the best weights on the held-out seeds; write ``tune_steps.md``."""
+    state = _read_state(sweep_dir)
+    tune = OmegaConf.create(state["facts"]["tune"])
+    best = tuning.read_best(sweep_dir)["best_params"]
+    base = run_overrides(tune, state["facts"]["task"])
     worlds, seeds = list(tune.held_out.worlds), list(tune.held_out.seeds)
     n = int(tune.n_jobs)
-    state = _read_state(sweep_dir)
     t0 = time.time()
     tuned_overrides = [f"{k}={v}" for k, v in best.items()]
     out = sweep_dir / "held_out"
@@ -112,7 +121,7 @@ def held_out_report(config: DictConfig, sweep_dir: Path, argv: list[str]) -> Pat
         out = sweep_dir / "defaults_on_training"
         training = run_set(base, list(tune.worlds), list(tune.seeds), out, n)
     report = {
-        "defaults": defaults,
+        "defaults": state["facts"]["defaults"],
         "best_params": best,
         "held_out": held,
         "defaults_on_training": training,
@@ -122,7 +131,7 @@ def held_out_report(config: DictConfig, sweep_dir: Path, argv: list[str]) -> Pat
         "held_out_worlds": worlds,
         "held_out_seeds": seeds,
         "command": [
-            "quadnav " + " ".join(state.get("argv") or argv),
+            "quadnav " + " ".join(state.get("argv") or []),
             f"python -m quadnav.app.tuning {sweep_dir}   # the held-out check and this table again",
         ],
         "commit": held["default"][0].get("git_commit") if held["default"] else None,
@@ -147,7 +156,7 @@ class TuneReport(Callback):
     def on_multirun_start(self, config: DictConfig, **kwargs: Any) -> None:
         sweep_dir = Path(config.hydra.sweep.dir)
         sweep_dir.mkdir(parents=True, exist_ok=True)
-        state = {"started": time.time(), "argv": sys.argv[1:]}
+        state = {"started": time.time(), "argv": sys.argv[1:], "facts": sweep_facts(config)}
         (sweep_dir / STATE_FILE).write_text(json.dumps(state))
 
     def on_multirun_end(self, config: DictConfig, **kwargs: Any) -> None:
@@ -155,7 +164,7 @@ class TuneReport(Callback):
         state = _read_state(sweep_dir)
         state["trials_wall_s"] = time.time() - state.get("started", time.time())
         (sweep_dir / STATE_FILE).write_text(json.dumps(state))
-        held_out_report(config, sweep_dir, sys.argv[1:])
+        held_out_report(sweep_dir)
 
 
 class TrialProgress(Callback):
@@ -191,9 +200,7 @@ def main(argv: list[str] | None = None) -> int:
     if len(args) != 1:
         print("usage: python -m quadnav.app.tuning SWEEP_DIR", file=sys.stderr)
         return 2
-    sweep_dir = Path(args[0])
-    config = OmegaConf.load(sweep_dir / "multirun.yaml")  # the sweep's config, as Hydra saved it
-    held_out_report(config, sweep_dir, [])  # type: ignore[arg-type]
+    held_out_report(Path(args[0]))
     return 0
 
 

@@ -93,9 +93,8 @@ def _short(key: str) -> str:
 
 def held_out_rows(
     worlds: Iterable[str], default: Sequence[dict], tuned: Sequence[dict], weight: float
-) -> tuple[list[str], int]:
-    """The held-out table's lines (a row per world, then all), and the sign of tuned - default
-    in the objective over all held-out runs (1: the tuned weights win, 0: a tie, -1: lose)."""
+) -> tuple[list[str], str]:
+    """The held-out table's lines (a row per world, then all), and the verdict over all runs."""
     lines = [
         "| world | default walks | tuned walks | default median expansions | tuned median "
         "expansions | default median step plan (s) | tuned median step plan (s) | default "
@@ -112,7 +111,27 @@ def held_out_rows(
             f"| {d['median_step_plan_s']:.2f} | {t['median_step_plan_s']:.2f} "
             f"| {d['objective']:.4f} | {t['objective']:.4f} |"
         )
-    return lines, (t["objective"] > d["objective"]) - (t["objective"] < d["objective"])
+    return lines, verdict(d, t)
+
+
+def verdict(default: dict[str, Any], tuned: dict[str, Any]) -> str:
+    """One sentence: success decides; the planning effort only when the walks tie."""
+    d, t = default, tuned
+    walks = f"{t['successes']}/{t['runs']} walks against {d['successes']}/{d['runs']}"
+    if t["successes"] != d["successes"]:
+        better = t["successes"] > d["successes"]
+        return f"the tuned weights {'beat' if better else 'do **not** beat'} the defaults: {walks}."
+    effort = (
+        f"median {t['median_step_expansions']:.0f} step expansions against "
+        f"{d['median_step_expansions']:.0f}"
+    )
+    fewer = t["median_step_expansions"] < d["median_step_expansions"]
+    return (
+        f"the tuned weights do **not** walk more often than the defaults ({walks}); they win only "
+        f"the tie-break, planning effort ({effort})."
+        if fewer
+        else f"the tuned weights do **not** beat the defaults ({walks}; {effort})."
+    )
 
 
 def _of(world: str, rows: Sequence[dict]) -> list[dict]:
@@ -159,11 +178,10 @@ def write_table(sweep_dir: Path, report: dict[str, Any]) -> Path:
         f"{report['held_out_seeds']} of the terrain suite",
         "",
     ]
-    table, beats = held_out_rows(
+    table, said = held_out_rows(
         report["held_out_worlds"], report["held_out"]["default"], report["held_out"]["tuned"], w
     )
-    verdict = {1: "beat", 0: "tie with", -1: "do **not** beat"}[beats]
-    lines += [*table, "", f"On the held-out seeds the tuned weights {verdict} the defaults."]
+    lines += [*table, "", f"On the held-out seeds {said}"]
     training = report.get("defaults_on_training")
     if training:
         d = score(training, w)
