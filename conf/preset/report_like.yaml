@@ -12,6 +12,7 @@ planner:
     w_shift: 0                   # no torso-shift check
     w_stability: 0               # no stability term
     phase_correction: false      # desired footholds dL ahead of the mean of the feet
+    turn_limit: false            # ... at the body path's heading, however sharp its turn
     heuristic: report            # Algorithm 7's distance to the goal
     h_step_cost: false           # ... with the plain heuristic weight
     limb_clearance_m: null       # footholds are not checked against the limbs standing on them

@@ -7,6 +7,9 @@
 _target_: quadnav.planning.steps.astar.AStarStepPlanner
 dl: null                 # step distance dL along the body path (metres); null = the robot's step_length (robots/<name>/robot.yaml; robosimian: the report's 0.175)
 phase_correction: true   # shift by dL (1 - m/4) for the m-th limb of a cycle so each foot steps dL (false: report's dL, steps settle at 8/5 dL)
+turn_limit: true         # the desired heading turns at most dL / (farthest base-state foot's distance) per step from the torso's
+                         # (robosimian: 11 deg): a body path's sharp turn or a turn on the spot is walked over several steps
+                         # (false: the report's, the path's heading, which asks one step for a whole turn)
 successor_radius: null   # candidate footholds within this of the desired one (metres); null = the robot's Reach.foot_radius
 w_x: 20.0                # parabola weight of the error along the desired torso heading (per m^2)
 w_y: 5.0                 # parabola weight of the error across it (per m^2): dodging sideways round a blocked foothold is cheaper than overshooting
@@ -44,3 +47,6 @@ limb_clearance_m: 0.02   # a foothold is kept only when the limb standing there 
 max_start_snap_m: 0.2    # the start's base-state feet must have a foothold this close (metres)
 max_expansions: 20000    # expansion budget; then status no_step_plan
 max_time_s: 5.0          # budget of one plan in CPU seconds (the same on a loaded machine); then status no_step_plan
+expand_batch: 8          # once the search stalls (no progress along the path for 32 expansions), states popped (lowest f
+                         # first) and expanded together: their successors are scored in one
+                         # vectorised pass (1 = plain A*, one state at a time)

@@ -4,14 +4,23 @@ A state is ``(i, j, k, l, leg_to_move)``: scatter-list indices of the four feet 
 1..4) and the limb that moves next. A successor moves that limb to a candidate foothold and
 hands the turn to the next limb of the step order ([3, 2, 4, 1] by default).
 
-What the search does, and where it departs from the report (each departure has a switch):
+The pieces, each in its own module:
+
+- ``successors.StepModel``: the successors of a state, their validity and their cost
+  (Algorithms 5, 6 and the rules added to them), scored for a whole batch of states in
+  one vectorised pass;
+- ``heuristic.StepHeuristic``: Algorithm 7's heuristic on the estimated torso, and the goal
+  metric;
+- this module: the planner's parameters, the search loop and the plan it returns.
+
+Where the search departs from the report (each departure has a switch):
 
 - **Successors** (Algorithm 5) are only the footholds within the moving limb's reach of the
-  desired foothold, from the scatter list's KD-tree (not a scan of the whole list), and
-  they are scored in one vectorised call. A candidate must pass State-Is-Kinematically-Valid
-  (``validity.py``) and its height must be within ``max_height_diff_m`` of the terrain
-  height under the desired foothold (a leg cannot reach further up or down; the cost map
-  alone does not see a foothold on top of a wall next to the desired one).
+  desired foothold, from the scatter list's KD-tree (not a scan of the whole list). A
+  candidate must pass State-Is-Kinematically-Valid (``validity.py``) and its height must be
+  within ``max_height_diff_m`` of the terrain height under the desired foothold (a leg
+  cannot reach further up or down; the cost map alone does not see a foothold on top of a
+  wall next to the desired one).
 - **Torso shift** (new; ``w_shift: 0`` reproduces the report): a move is kept only when
   the crawl gait can shift the torso for it, i.e. some point of the staying feet's
   triangle, shrunk by the robot's ``support_margin``, lies in all five range circles at
@@ -23,6 +32,8 @@ What the search does, and where it departs from the report (each departure has a
   limb's range, and the IK fails for a step or two (373 IK failures on
   ``world=fractal seed=1``, 0 with it). A finite ``w_shift`` makes such a move cost that
   much instead of forbidding it.
+- **Limb clearance** (new; ``limb_clearance_m: null`` turns it off): the limb standing on a
+  foothold must clear the terrain around it (``limb_clearance.py``).
 - **Cost** (Algorithm 6): the hybrid cost parabola
   ``w_x (X_d - X)^2 + w_y (Y_d - Y)^2 + w_c C(X, Y)`` around the desired foothold
   ``(X_d, Y_d)``: the base-state foot when the torso is shifted along the body path from
@@ -35,32 +46,33 @@ What the search does, and where it departs from the report (each departure has a
   (default) the shift is ``dL (1 - m/4)`` for the m-th limb of the cycle (m = 0..3), which
   takes out the advance of the mean the cycle's earlier steps made: every step is dL and
   the stance is square again after each cycle.
+- **Turn limit** (new; ``turn_limit: false`` reproduces the report): the desired heading
+  turns at most the angle that moves the farthest base-state foot by dL from the torso's
+  current heading. A lattice body path turns 22.5 degrees per 0.1 m, and a turned start
+  turns on the spot: desired footholds at the path's heading asked one step for the whole
+  turn, no torso shift served it, and the search dead-ended (2 of the terrain suite's 10
+  flat starts) or ran out of time.
 - **Stability** (new; ``w_stability = 0`` reproduces the report): the report notes that its
   desired footholds ignore the other feet and the gait. A successor pays
   ``w_stability * max(0, stability_target_m - margin)``, where margin is the signed distance
   of the torso's planned position inside the triangle of the three feet that hold the
-  robot while the next limb swings (``stance_margin``: the support triangle's centroid, where
-  the crawl gait puts the torso, or the estimated torso). A hinge, not a reward: stances
-  with a wide enough triangle cost nothing, so the search stays as greedy as the report's.
-  The plan reports the minimum margin over the stances it swings a limb from.
-- **Heuristic** (Algorithm 7's form on the estimated torso pose):
-  ``w_h' sqrt(h_wx rem^2 + h_wyaw dyaw^2)`` with ``rem`` the body path left after the
-  torso's closest point (``heuristic: path``, default; the report's straight distance to
-  the goal, ``h_wx dx^2 + h_wy dy^2``, misleads the search wherever the path detours) and
-  ``w_h' = w_h + typical step cost per metre`` with ``h_step_cost`` (default), so that on
-  costly terrain f does not grow along every branch. With ``h_cost_to_go`` (default) that
-  rate is local: the mean, over the body path still ahead of the torso's closest point, of
-  the step cost per metre at each path point (for each base-state foot there, the cheapest
-  successor cost, parabola plus foothold cost, or the median foothold cost if more, over
-  dL), so a path whose last metres are
-  costly (a cinder-block course: 0.31 against a whole-path median of 0.08), or whose
-  footholds sit away from where the feet should go (block faces' keep-out bands), informs
-  the search there instead of letting it spread wide.
+  robot while the next limb swings (``stability.stance_margin``: the support triangle's
+  centroid, where the crawl gait puts the torso, or the estimated torso). A hinge, not a
+  reward: stances with a wide enough triangle cost nothing, so the search stays as greedy
+  as the report's. The plan reports the minimum margin over the stances it swings a limb
+  from.
+- **Heuristic** (Algorithm 7's form on the estimated torso pose; ``heuristic.py``): the
+  body path left, not the straight distance to the goal, weighted by the step cost per
+  metre still ahead.
 - **Goal** (Algorithms 4, 8): the weighted error to the goal pose below
   ``goal_threshold``; with ``full_cycle_goal`` (default) only after whole cycles (the next
   limb is the first of the step order), so the robot ends standing square on its footholds.
-- **Budgets**: ``max_expansions`` and ``max_time_s`` (CPU seconds, so a loaded machine gives
-  the same answer) end the search with ``no_step_plan``.
+- **Batches** (new; ``expand_batch: 1`` is plain A*): once the search stalls (a plateau of
+  f: a tight passage, a dead end to back out of), the loop pops up to ``expand_batch``
+  states of lowest f and expands them together, so the array work of scoring their
+  successors is done in one pass instead of one per state (~2.5x less per state at 8).
+- **Budgets**: ``max_expansions`` and ``max_time_s`` (CPU seconds of the search's thread,
+  so a loaded machine gives the same answer) end the search with ``no_step_plan``.
 """
 
 from __future__ import annotations
@@ -76,20 +88,11 @@ from quadnav.errors import ConfigError, StageFailure
 from quadnav.maps.terrain import TerrainMaps
 from quadnav.planning.body.base import BodyPath
 from quadnav.planning.steps.base import FootstepPlan, StepPlanner
-from quadnav.planning.steps.limb_clearance import LimbClearance
+from quadnav.planning.steps.heuristic import StepHeuristic
 from quadnav.planning.steps.path_track import PathTrack
-from quadnav.planning.steps.stability import centroid_margin_moved, support_margin
-from quadnav.planning.steps.torso_estimate import (
-    base_offset,
-    base_state_feet,
-    estimate_torso,
-    wrap_angle,
-)
-from quadnav.planning.steps.validity import (
-    move_is_valid,
-    plane_offsets_moved,
-    torso_can_shift,
-)
+from quadnav.planning.steps.stability import stance_margin
+from quadnav.planning.steps.successors import REJECTIONS, StepModel
+from quadnav.planning.steps.torso_estimate import base_state_feet
 from quadnav.robot.spec import Reach, RobotSpec
 from quadnav.world.world import Pose2
 
@@ -100,6 +103,7 @@ class AStarStepPlannerConfig:
 
     dl: float | None = None  # None: the robot's step_length (robosimian: the report's 0.175)
     phase_correction: bool = True
+    turn_limit: bool = True
     successor_radius: float | None = None
     w_x: float = 20.0
     w_y: float = 5.0
@@ -125,41 +129,15 @@ class AStarStepPlannerConfig:
     max_start_snap_m: float = 0.2
     max_expansions: int = 20000
     max_time_s: float = 5.0
+    expand_batch: int = 8
 
 
 STABILITY_POINTS = ("support_centroid", "torso")
-# why a candidate foothold was turned down: beyond max_height_diff_m of the terrain under the
-# desired foothold; State-Is-Kinematically-Valid; no torso shift serves it; the limb standing
-# there would touch the terrain; a move the closed loop banned
-REJECTIONS = ("height", "kinematics", "torso_shift", "limb_clearance", "banned")
+# the search has stalled when it got no further than PROGRESS_M along the body path in the
+# last STALL_EXPANSIONS expansions (a step moves the torso ~dL / 4: 4 cm for robosimian)
+STALL_EXPANSIONS = 32
+PROGRESS_M = 0.01
 HEURISTICS = ("path", "report")
-
-
-def stance_margin(
-    feet_xy: np.ndarray,
-    swing_leg: np.ndarray | int,
-    point: str,
-    base_state: np.ndarray | None = None,
-) -> np.ndarray:
-    """Support margin of stances ``(..., 4, 2)`` for the swing of ``swing_leg``.
-
-    ``point`` is where the torso is taken to be during the swing: ``torso`` the estimated
-    torso of the stance (mean of the four feet; 0 on the diagonal of a square stance, so a
-    crawl that does not shift its torso has no margin), ``support_centroid`` the centroid of
-    the three stance feet, where a crawl gait shifts the torso before it lifts a foot (the
-    margin then measures how wide the support triangle is: about 0.3 m in robosimian's base
-    state, less when a foot is staggered or far to the side). ``base_state`` places the
-    estimated torso of a robot whose torso is not centred over its feet (``estimate_torso``).
-    """
-    f = np.asarray(feet_xy, dtype=np.float64)[..., :2]
-    if point == "torso":
-        p = estimate_torso(f, base_state)[..., :2]
-    else:
-        swing = np.broadcast_to(np.asarray(swing_leg) - 1, f.shape[:-2])
-        p = (
-            f.sum(axis=-2) - np.take_along_axis(f, swing[..., None, None], axis=-2)[..., 0, :]
-        ) / 3.0
-    return support_margin(f, swing_leg, p)
 
 
 class AStarStepPlanner(StepPlanner):
@@ -211,11 +189,13 @@ class AStarStepPlanner(StepPlanner):
             isinstance(w, int | float) and not math.isnan(w) and w >= 0,
             "must be >= 0 (.inf forbids a move the crawl cannot shift the torso for, 0 allows it)",
         )
-        need(
-            "max_expansions",
-            isinstance(c.max_expansions, int) and c.max_expansions > 0,
-            "must be an integer > 0",
-        )
+        for key in ("max_expansions", "expand_batch"):
+            v = getattr(c, key)
+            need(
+                key,
+                isinstance(v, int) and not isinstance(v, bool) and v > 0,
+                "must be an integer > 0",
+            )
         need("heuristic", c.heuristic in HEURISTICS, f"must be one of {', '.join(HEURISTICS)}")
         need(
             "stability_point",
@@ -291,8 +271,10 @@ class AStarStepPlanner(StepPlanner):
     ) -> FootstepPlan:
         t0 = time.perf_counter()
         # the budget is CPU time: a sweep's jobs share the cores, and a wall-clock budget
-        # made the same search succeed or fail with the machine's load
-        cpu0 = time.process_time()
+        # made the same search succeed or fail with the machine's load. The search runs on
+        # this thread, so the clock is the thread's (time.process_time sums every thread of
+        # the process: pybullet's, BLAS's, embree's)
+        cpu0 = time.thread_time()
         c = self.cfg
         scatter = maps.scatter
         order = tuple(int(x) for x in robot.step_order)
@@ -300,12 +282,13 @@ class AStarStepPlanner(StepPlanner):
             raise ConfigError(
                 f"robot.step_order={list(order)}: must be a permutation of 1, 2, 3, 4"
             )
-
+        track = PathTrack(body_path.poses)
         # how far along the body path the search got, and where: where a failed search
         # stalled is the first thing to look at
         furthest = [-1.0, math.nan, math.nan, 0]
         # candidate footholds turned down, by the rule that turned them down
         rejected = dict.fromkeys(REJECTIONS, 0)
+        keys: list[tuple[int, ...]] = []
 
         def fail(msg: str, expansions: int = 0) -> StageFailure:
             metrics = {
@@ -326,75 +309,20 @@ class AStarStepPlanner(StepPlanner):
 
         if len(scatter) == 0:
             raise fail("the scatter list is empty: no foothold is cheap enough to stand on")
-        base = robot.base_state
-        base_l = base.tolist()
-        # the torso origin relative to the feet's mean (0 for a centred base state), torso frame
-        bcx, bcy = (-base.mean(axis=0)).tolist()
         dl = float(c.dl) if c.dl is not None else float(robot.step_length)
         target_m = (
             float(c.stability_target_m)
             if c.stability_target_m is not None
             else float(robot.stability_target)
         )
-        pair = np.asarray(reach.pair_distance, dtype=np.float64)
-        range_r = np.asarray(reach.range_radius, dtype=np.float64)
-        base_c = (base - base.mean(axis=0)).tolist()  # the base state about its centre
-        shift_margin = float(robot.support_margin)
-        # 3-D reach in the shift check: circles shrunk by each foot's vertical offset
-        # (the profile sampled from the model when the reach has one, else the ellipse)
-        shift_vrange = (
-            (reach.vertical if reach.vertical is not None else float(robot.vertical_range))
-            if c.shift_3d
-            else None
-        )
-        xyz = scatter.xyz
+        base = robot.base_state
         radius = (
             [float(c.successor_radius)] * 4
             if c.successor_radius is not None
             else [float(r) for r in reach.foot_radius]
         )
-        track = PathTrack(body_path.poses)
-        clearance = (
-            LimbClearance(maps.height, reach.underside, c.limb_clearance_m)
-            if c.limb_clearance_m is not None and reach.underside is not None
-            else None
-        )
-        xy, z, cost_c = scatter.xy, scatter.points[:, 2], scatter.cost
-        tree = scatter.tree
-        gx, gy, gyaw = (float(v) for v in goal)
-        path_heuristic = c.heuristic == "path"
-        w_h = c.w_h
-        rate_to_go = None  # the local step-cost rate ahead, per dense path sample
-        if c.h_step_cost and c.h_cost_to_go and path_heuristic:
-            rate = self._step_cost_rate(scatter, track, base, radius, dl)
-            rate_to_go = track.mean_rate_to_go(rate)
-            dense_s = track.dense_s
-        elif c.h_step_cost:
-            w_h += self._expected_step_cost(scatter, track) * 4.0 / dl
-
-        def goal_err(tx: float, ty: float, tyaw: float) -> float:
-            dyaw = (tyaw - gyaw + math.pi) % (2.0 * math.pi) - math.pi
-            return math.sqrt(c.h_wx * (tx - gx) ** 2 + c.h_wy * (ty - gy) ** 2 + c.h_wyaw * dyaw**2)
-
-        def heuristic(
-            tx: np.ndarray, ty: np.ndarray, tyaw: np.ndarray, near: tuple | None = None
-        ) -> np.ndarray:
-            """Algorithm 7 on torso poses; ``near``: (s, x, y, tangent) of a torso nearby."""
-            dyaw = wrap_angle(tyaw - gyaw)
-            if path_heuristic:  # remaining length of the body path from the torso's closest point
-                if near is None:
-                    s = track.project(np.column_stack([tx, ty]))
-                else:  # a successor's torso moves a few cm: project along the parent's tangent
-                    s0, x0_, y0_, (ux, uy) = near
-                    s = np.minimum(
-                        np.maximum(s0 + (tx - x0_) * ux + (ty - y0_) * uy, 0.0), track.length
-                    )
-                rem = track.length - s
-                w = w_h if rate_to_go is None else w_h + np.interp(s, dense_s, rate_to_go)
-                return w * np.sqrt(c.h_wx * rem**2 + c.h_wyaw * dyaw**2)
-            return w_h * np.sqrt(
-                c.h_wx * (tx - gx) ** 2 + c.h_wy * (ty - gy) ** 2 + c.h_wyaw * dyaw**2
-            )
+        heuristic = StepHeuristic(c, scatter, track, base, radius, dl, goal)
+        model = StepModel(c, maps, track, robot, reach, heuristic, dl, target_m, order)
 
         if stance is None:
             # initial footholds: the scatter points nearest the base-state feet at the start
@@ -412,248 +340,105 @@ class AStarStepPlanner(StepPlanner):
             idx0, first_leg = np.asarray(stance[0], dtype=np.int64), int(stance[1])
         # moves the walk found unclean: (stance indices..., leg, landing index)
         banned_keys = {tuple(b[:5]) for b in banned}
-        pos_of = {leg: m for m, leg in enumerate(order)}
-        # sign with which each foot enters v = (FL - BL) + (FR - BR) (the torso yaw's vector)
-        yaw_sign = (1.0, 1.0, -1.0, -1.0)
 
         # search nodes live in parallel lists; the heap holds (f, h, node id)
-        keys: list[tuple[int, ...]] = [(*map(int, idx0), first_leg)]
+        keys.append((*map(int, idx0), first_leg))
         parent: list[int] = [-1]
         g_of: list[float] = [0.0]
         best_g: dict[tuple[int, ...], float] = {keys[0]: 0.0}
-        t_start = estimate_torso(xy[idx0], base)
-        h0 = float(heuristic(t_start[None, 0], t_start[None, 1], t_start[None, 2])[0])
+        t_start = model.torso(keys[0])
+        h0 = float(heuristic(np.array([t_start.x]), np.array([t_start.y]), t_start.yaw)[0])
         heap: list[tuple[float, float, int]] = [(h0, h0, 0)]
         closed: set[tuple[int, ...]] = set()
         expansions = 0
+        progress_at = 0  # the expansion at which the search last got further along the path
         while heap:
-            _, _, nid = heapq.heappop(heap)
-            key = keys[nid]
-            if key in closed:
+            # pop the open state of lowest f; once the search has stalled (no progress along
+            # the path for STALL_EXPANSIONS expansions: it is filling a plateau of f, where
+            # the order of the next few states hardly matters), up to `expand_batch` of them,
+            # scored together. While it makes progress, the best child is usually the next
+            # state, and a batch would mostly expand states plain A* never would
+            stalled = expansions - progress_at >= STALL_EXPANSIONS
+            batch = c.expand_batch if stalled else 1
+            nids: list[int] = []
+            torsos = []
+            while heap and len(nids) < batch:
+                _, _, nid = heapq.heappop(heap)
+                key = keys[nid]
+                if key in closed:
+                    continue
+                closed.add(key)
+                torso = model.torso(key)
+                if (
+                    model.is_goal_turn(key)
+                    and heuristic.goal_error(torso.x, torso.y, torso.yaw) < c.goal_threshold
+                ):
+                    return self._result(
+                        nid, keys, parent, g_of, scatter, expansions, t0, base, rejected
+                    )
+                if expansions >= c.max_expansions:
+                    raise fail(
+                        f"step search spent max_expansions={c.max_expansions} "
+                        "without reaching the goal",
+                        expansions,
+                    )
+                if time.thread_time() - cpu0 > c.max_time_s:
+                    raise fail(
+                        f"step search spent max_time_s={c.max_time_s} s of CPU time "
+                        "without reaching the goal",
+                        expansions,
+                    )
+                expansions += 1
+                nids.append(nid)
+                torsos.append(torso)
+            if not nids:
+                break
+            parents = [keys[n] for n in nids]
+            succ = model.expand(parents, torsos, rejected)
+            for b, (s_t, torso) in enumerate(zip(succ.progress, torsos, strict=True)):
+                if s_t > furthest[0]:
+                    if s_t > furthest[0] + PROGRESS_M:
+                        progress_at = expansions
+                    furthest[:] = [s_t, torso.x, torso.y, nids[b]]
+            if not len(succ.landing):
                 continue
-            closed.add(key)
-            leg = key[4]
-            li = leg - 1
-            m = pos_of[leg]
-            feet_idx = list(key[:4])
-            feet = xy[feet_idx]
-            feet_l = feet.tolist()
-            (x0, y0), (x1, y1), (x2, y2), (x3, y3) = feet_l
-            sx, sy = x0 + x1 + x2 + x3, y0 + y1 + y2 + y3
-            vx, vy = x0 - x3 + x1 - x2, y0 - y3 + y1 - y2
-            tyaw = math.atan2(vy, vx)
-            if c.w_shift > 0:  # the Kabsch sums of this stance (see the shift check below)
-                k_sin = sum(
-                    a * fy_ - b * fx_ for (a, b), (fx_, fy_) in zip(base_c, feet_l, strict=True)
-                )
-                k_cos = sum(
-                    a * fx_ + b * fy_ for (a, b), (fx_, fy_) in zip(base_c, feet_l, strict=True)
-                )
-            cy_, sy_ = math.cos(tyaw), math.sin(tyaw)
-            tx = 0.25 * sx + cy_ * bcx - sy_ * bcy
-            ty = 0.25 * sy + sy_ * bcx + cy_ * bcy
-            if (not c.full_cycle_goal or m == 0) and goal_err(tx, ty, tyaw) < c.goal_threshold:
-                return self._result(
-                    nid, keys, parent, g_of, xy, scatter.xyz, expansions, t0, base, rejected
-                )
-            if expansions >= c.max_expansions:
-                raise fail(
-                    f"step search spent max_expansions={c.max_expansions} "
-                    "without reaching the goal",
-                    expansions,
-                )
-            if time.process_time() - cpu0 > c.max_time_s:
-                raise fail(
-                    f"step search spent max_time_s={c.max_time_s} s of CPU time "
-                    "without reaching the goal",
-                    expansions,
-                )
-            expansions += 1
-
-            # desired foothold (Algorithm 6): base-state foot with the torso shifted along the path
-            shift = dl * (1.0 - m / 4.0) if c.phase_correction else dl
-            s_t = track.project((tx, ty))
-            if s_t > furthest[0]:
-                furthest[:] = [s_t, tx, ty, nid]
-            px, py, pyaw = track.pose_at(s_t + shift)
-            bx, by = base_l[li]
-            cs, sn = math.cos(pyaw), math.sin(pyaw)
-            dx, dy = px + cs * bx - sn * by, py + sn * bx + cs * by
-            cand = tree.query_ball_point((dx, dy), radius[li])
-            if not cand:
-                continue
-            cand = np.asarray(cand, dtype=np.int64)
-            # a leg reaches only so far up or down from the terrain under its desired foothold
-            zd = _height_at(maps.height, dx, dy)
-            if not math.isfinite(zd):
-                zd = float(z[feet_idx[li]])
-            n0 = len(cand)
-            cand = cand[np.abs(z[cand] - zd) <= c.max_height_diff_m]
-            rejected["height"] += n0 - len(cand)
-            if len(cand) == 0:
-                continue
-            cxy = xy[cand]
-            ok = move_is_valid(feet, leg, cxy, pair)
-            n_ok = int(ok.sum())
-            rejected["kinematics"] += len(cand) - n_ok
-            if not n_ok:
-                continue
-            cand, cxy = cand[ok], cxy[ok]
-            # the estimated torso yaw after the move, from the sums above (one foot changed)
-            fx, fy = (x0, x1, x2, x3)[li], (y0, y1, y2, y3)[li]
-            sg = yaw_sign[li]
-            nyaw = np.arctan2(vy + sg * (cxy[:, 1] - fy), vx + sg * (cxy[:, 0] - fx))
-            shift_penalty = None
-            # each foot's height above the plane of the four and the landing (the torso
-            # tilted towards it as far as the gait may): the 3-D reach and the limb
-            # clearance's level both read it
-            offsets = (
-                plane_offsets_moved(xyz[feet_idx], xyz[cand], c.shift_max_tilt_rad)
-                if shift_vrange is not None or clearance is not None
-                else None
-            )
-            if c.w_shift > 0:
-                # the heading the gait will use: the 2-D Kabsch fit of the base state to the
-                # new stance (fit_torso_xy_yaw), linear in each foot, so one foot's update
-                ax, ay = base_c[li]
-                ddx, ddy = cxy[:, 0] - fx, cxy[:, 1] - fy
-                kyaw = np.arctan2(k_sin + ax * ddy - ay * ddx, k_cos + ax * ddx + ay * ddy)
-                ok = torso_can_shift(
-                    xyz[feet_idx] if shift_vrange else feet,
-                    leg,
-                    xyz[cand] if shift_vrange else cxy,
-                    kyaw,
-                    base,
-                    range_r,
-                    shift_margin,
-                    c.shift_reach_margin_m,
-                    shift_vrange,
-                    c.shift_max_tilt_rad,
-                    offsets if shift_vrange is not None else None,
-                )
-                if math.isinf(c.w_shift):
-                    n_ok = int(ok.sum())
-                    rejected["torso_shift"] += len(cand) - n_ok
-                    if not n_ok:
-                        continue
-                    cand, cxy, nyaw, kyaw = cand[ok], cxy[ok], nyaw[ok], kyaw[ok]
-                    if offsets is not None:
-                        offsets = offsets[ok]
-                else:
-                    shift_penalty = np.where(ok, 0.0, c.w_shift)
-            if clearance is not None:
-                # the limb standing there must clear the faces around it (its shin leans out)
-                ok = clearance.ok(li, xyz[cand], kyaw if c.w_shift > 0 else nyaw, offsets[:, 4])
-                n_ok = int(ok.sum())
-                if n_ok < len(cand):
-                    rejected["limb_clearance"] += len(cand) - n_ok
-                    if not n_ok:
-                        continue
-                    cand, cxy, nyaw = cand[ok], cxy[ok], nyaw[ok]
-                    if shift_penalty is not None:
-                        shift_penalty = shift_penalty[ok]
-            next_leg = order[(m + 1) % 4]
-            # the parabola's X, Y are along and across the desired torso heading (the report's world
-            # X, Y for a robot heading along +x): a sideways dodge can be cheaper than an overshoot
-            wx, wy = cxy[:, 0] - dx, cxy[:, 1] - dy
-            ex, ey = cs * wx + sn * wy, cs * wy - sn * wx
-            step_cost = c.w_x * ex * ex + c.w_y * ey * ey + c.w_c * cost_c[cand]
-            if shift_penalty is not None:
-                step_cost = step_cost + shift_penalty
-            if c.w_stability > 0:
-                if c.stability_point == "support_centroid":
-                    margin = centroid_margin_moved(feet, leg, next_leg, cxy)
-                else:
-                    new_feet = np.repeat(feet[None], len(cand), axis=0)
-                    new_feet[:, li] = cxy
-                    margin = stance_margin(new_feet, next_leg, "torso", base)
-                step_cost = step_cost + c.w_stability * np.maximum(0.0, target_m - margin)
-            # the estimated torso position after the move
-            ntx = 0.25 * (sx - fx + cxy[:, 0])
-            nty = 0.25 * (sy - fy + cxy[:, 1])
-            if bcx or bcy:  # an off-centre torso: the rotated base-state mean taken off
-                off = base_offset(base, nyaw)
-                ntx, nty = ntx - off[:, 0], nty - off[:, 1]
-            g_new = g_of[nid] + step_cost
-            h_new = heuristic(ntx, nty, nyaw, (s_t, tx, ty, track.tangent_at(s_t)))
-            f_new = g_new + h_new
-            base_key = list(key)
-            base_key[4] = next_leg
-            skip = banned_keys and key in banned_keys
-            for ci, gi, hi, fi in zip(
-                cand.tolist(), g_new.tolist(), h_new.tolist(), f_new.tolist(), strict=True
+            # the new states: the parent's key with the moved foot's index and the next turn
+            child_base = []
+            for key in parents:
+                k = list(key)
+                k[4] = model.next_leg(key)
+                child_base.append(k)
+            g_new = np.asarray([g_of[n] for n in nids])[succ.parent] + succ.step_cost
+            for b, ci, gi, hi in zip(
+                succ.parent.tolist(),
+                succ.landing.tolist(),
+                g_new.tolist(),
+                succ.h.tolist(),
+                strict=True,
             ):
-                if skip and (*key, ci) in banned:
+                key = parents[b]
+                if banned_keys and key in banned_keys and (*key, ci) in banned:
                     rejected["banned"] += 1
                     continue
-                base_key[li] = ci
-                k2 = tuple(base_key)
+                k2 = child_base[b]
+                k2[key[4] - 1] = ci
+                k2 = tuple(k2)
                 if k2 in closed or gi >= best_g.get(k2, math.inf):
                     continue
                 best_g[k2] = gi
                 keys.append(k2)
-                parent.append(nid)
+                parent.append(nids[b])
                 g_of.append(gi)
-                heapq.heappush(heap, (fi, hi, len(keys) - 1))
+                heapq.heappush(heap, (gi + hi, hi, len(keys) - 1))
         raise fail(
             f"step search ran out of states after {expansions} expansions: "
             "the goal cannot be reached",
             expansions,
         )
 
-    def _step_cost_rate(
-        self, scatter, track: PathTrack, base: np.ndarray, radius: list[float], dl: float
-    ) -> np.ndarray:
-        """The typical step cost per metre of travel at each body-path vertex: a cycle of
-        four steps advances dL, and limb i's step there pays about the larger of (a) the
-        cheapest successor cost of a step whose desired foothold is its base-state foot at
-        that pose: the parabola ``w_x ex^2 + w_y ey^2`` (along and across the heading) plus
-        ``w_c`` times the foothold's cost, over the footholds within its successor radius
-        (where faces, keep-out bands or blocked ground push the footholds away from where
-        the feet should go, what the search pays there), and (b) ``w_c`` times the median
-        cost of those footholds plus the parabola's mean over the grid's rounding (costly
-        ground all round). A foot with no foothold in reach counts the dearest of the
-        others."""
-        c = self.cfg
-        poses = np.column_stack([track.xy, track.yaw])
-        feet = base_state_feet(base, poses)  # (n, 4, 2)
-        cs, sn = np.cos(track.yaw), np.sin(track.yaw)
-        xy, cost = scatter.xy, scatter.cost
-        rounding = (c.w_x + c.w_y) * scatter.granularity**2 / 12.0  # parabola's grid mean
-        best = np.full(feet.shape[:2], np.nan)
-        for li in range(4):
-            near = scatter.tree.query_ball_point(feet[:, li], radius[li])
-            counts = np.fromiter((len(n) for n in near), dtype=np.int64, count=len(near))
-            if counts.sum() == 0:
-                continue
-            idx = np.fromiter((j for n in near for j in n), dtype=np.int64, count=counts.sum())
-            row = np.repeat(np.arange(len(near)), counts)
-            wx, wy = xy[idx, 0] - feet[row, li, 0], xy[idx, 1] - feet[row, li, 1]
-            ex, ey = cs[row] * wx + sn[row] * wy, cs[row] * wy - sn[row] * wx
-            step = c.w_x * ex * ex + c.w_y * ey * ey + c.w_c * cost[idx]
-            has = counts > 0
-            starts = np.concatenate([[0], np.cumsum(counts)[:-1]])[has]
-            cheapest = np.minimum.reduceat(step, starts)
-            # ... or the median foothold cost plus the grid's mean rounding, if more: the
-            # cheapest step undersells ground where most footholds in reach are costly
-            median = np.array([np.median(cost[n]) for n in near if n])
-            best[has, li] = np.maximum(cheapest, c.w_c * median + rounding)
-        worst = np.nanmax(best) if np.isfinite(best).any() else 0.0
-        return np.where(np.isnan(best), worst, best).sum(axis=1) / dl
-
-    def _expected_step_cost(self, scatter, track: PathTrack) -> float:
-        """What a step typically pays: w_c times the median foothold cost within 1 m of the
-        body path, plus the parabola's mean over the foothold grid's rounding error
-        (granularity^2 / 12 per axis)."""
-        near = scatter.tree.query_ball_point(track.xy, 1.0)
-        idx = np.unique(np.concatenate([np.asarray(n, dtype=np.int64) for n in near]))
-        median_c = float(np.median(scatter.cost[idx])) if len(idx) else 0.0
-        g2 = scatter.granularity**2 / 12.0
-        return self.cfg.w_c * median_c + (self.cfg.w_x + self.cfg.w_y) * g2
-
     # ---- result -----------------------------------------------------------------------------
     def _result(
-        self, nid, keys, parent, g_of, xy, xyz, expansions, t0, base, rejected
+        self, nid, keys, parent, g_of, scatter, expansions, t0, base, rejected
     ) -> FootstepPlan:
         total_cost = g_of[nid]
         chain = []
@@ -663,9 +448,9 @@ class AStarStepPlanner(StepPlanner):
         chain.reverse()
         indices = np.array([k[:4] for k in chain], dtype=np.int64)  # (s + 1, 4)
         legs = np.array([k[4] for k in chain[:-1]], dtype=np.int64)  # the limb each step moved
-        stances = xyz[indices]  # (s + 1, 4, 3)
+        stances = scatter.xyz[indices]  # (s + 1, 4, 3)
         # the margin of each stance the robot swings a limb from (the final stance swings none)
-        stand = xy[indices[:-1]]
+        stand = scatter.xy[indices[:-1]]
         margin = (
             stance_margin(stand, legs, self.cfg.stability_point, base)
             if len(legs)
@@ -682,13 +467,3 @@ class AStarStepPlanner(StepPlanner):
             min_stability_margin_m=float(np.min(margin)),
             rejections=dict(rejected),
         )
-
-
-def _height_at(height, x: float, y: float) -> float:
-    """Height of the cell nearest to (x, y) (NaN outside the map or where unknown)."""
-    ix = round((x - height.origin[0]) / height.resolution)
-    iy = round((y - height.origin[1]) / height.resolution)
-    ny, nx = height.shape
-    if 0 <= ix < nx and 0 <= iy < ny:
-        return float(height.data[iy, ix])
-    return math.nan

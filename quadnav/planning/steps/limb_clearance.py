@@ -80,27 +80,35 @@ class LimbClearance:
         return np.clip(iy, 0, ny - 1), np.clip(ix, 0, nx - 1)
 
     def ok(
-        self, limb_index: int, feet: np.ndarray, yaw: np.ndarray, offset: np.ndarray | None = None
+        self,
+        limb_index: int | np.ndarray,
+        feet: np.ndarray,
+        yaw: np.ndarray,
+        offset: np.ndarray | None = None,
     ) -> np.ndarray:
-        """``(n,)`` True where limb ``limb_index`` (0..3) standing on ground points
-        ``feet (n, 3)`` at headings ``yaw (n,)`` clears the terrain; ``offset (n,)``: each
-        foot's height above the plane of the feet (m; None: 0, on the plane)."""
+        """``(n,)`` True where limb ``limb_index`` (0..3, or one per foot ``(n,)``) standing
+        on ground points ``feet (n, 3)`` at headings ``yaw (n,)`` clears the terrain;
+        ``offset (n,)``: each foot's height above the plane of the feet (m; None: 0, on the
+        plane)."""
         feet = np.asarray(feet, dtype=np.float64)
         n = len(feet)
+        limbs = np.broadcast_to(np.asarray(limb_index, dtype=np.int64), (n,))
         levels = (
             self.under.level_of(offset) if offset is not None else np.full(n, self.default_level)
         )
         iy, ix = self._cells(feet[:, :2])
-        out = self.passed[limb_index, levels, iy, ix]
+        out = self.passed[limbs, levels, iy, ix]
         if out.all():
             return out
         yaw = np.broadcast_to(np.asarray(yaw, dtype=np.float64), (n,))
-        for level in np.unique(levels[~out]):
-            near = (levels == level) & ~out
-            if len(self.under.z[limb_index][level]) == 0:
+        # the rest point by point, one (limb, level) underside at a time
+        todo = ~out
+        for limb, level in set(zip(limbs[todo].tolist(), levels[todo].tolist(), strict=True)):
+            near = todo & (limbs == limb) & (levels == level)
+            if len(self.under.z[limb][level]) == 0:
                 out[near] = True
                 continue
-            xy, z = self.under.world_points(limb_index, int(level), feet[near], yaw[near])
+            xy, z = self.under.world_points(limb, level, feet[near], yaw[near])
             py, px = self._cells(xy)
             out[near] = np.all(self.top[py, px] < z - self.margin, axis=1)
         return out

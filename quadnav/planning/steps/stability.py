@@ -10,6 +10,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from quadnav.planning.steps.torso_estimate import estimate_torso
+
 
 def triangle_margin(point: np.ndarray, tri: np.ndarray) -> np.ndarray:
     """Signed distance from ``point`` ``(..., 2)`` to the edges of ``tri`` ``(..., 3, 2)``.
@@ -49,25 +51,70 @@ def support_margin(
     return triangle_margin(point, tri)
 
 
+# the two limbs (index) that stay in the support triangle when limb index i has moved and
+# limb index j swings next (i != j): the triangle is those two feet and the moved one
+_TWO = np.array(
+    [
+        [[k for k in range(4) if k not in (i, j)] if i != j else [0, 0] for j in range(4)]
+        for i in range(4)
+    ]
+)
+
+
 def centroid_margin_moved(
-    feet_xy: np.ndarray, leg: int, swing_leg: int, cand_xy: np.ndarray
+    feet_xy: np.ndarray,
+    leg: int | np.ndarray,
+    swing_leg: int | np.ndarray,
+    cand_xy: np.ndarray,
 ) -> np.ndarray:
     """Margin at the support triangle's centroid, for limb ``leg`` moved to each of ``cand_xy``.
 
     The triangle is the feet other than ``swing_leg`` (which differs from ``leg``); the
     centroid's distance to edge k is a third of that edge's altitude, so the margin is
     ``2 area / (3 longest edge)`` (never negative). The same answer as ``support_margin``
-    at the centroid, in a handful of array operations.
+    at the centroid, in a handful of array operations. ``feet_xy`` is one stance ``(4, 2)``
+    or one per move ``(n, 4, 2)``; ``leg`` and ``swing_leg`` one limb or one per move.
     """
-    f = np.asarray(feet_xy, dtype=np.float64)[:, :2]
     c = np.asarray(cand_xy, dtype=np.float64)[:, :2]
-    a, b = (f[k] for k in range(4) if k not in (leg - 1, swing_leg - 1))
-    ab = b - a
+    n = len(c)
+    f = np.broadcast_to(np.asarray(feet_xy, dtype=np.float64)[..., :2], (n, 4, 2))
+    two = _TWO[np.asarray(leg) - 1, np.asarray(swing_leg) - 1]  # (2,) or (n, 2)
+    ab = np.take_along_axis(f, np.broadcast_to(two, (n, 2))[..., None], axis=1)  # (n, 2, 2)
+    a, b = ab[:, 0], ab[:, 1]
+    e = b - a
     ac = c - a
-    area2 = np.abs(ab[0] * ac[:, 1] - ab[1] * ac[:, 0])
+    area2 = np.abs(e[:, 0] * ac[:, 1] - e[:, 1] * ac[:, 0])
     bc = c - b
     longest = np.maximum(
-        np.hypot(ab[0], ab[1]),
+        np.hypot(e[:, 0], e[:, 1]),
         np.maximum(np.hypot(ac[:, 0], ac[:, 1]), np.hypot(bc[:, 0], bc[:, 1])),
     )
     return area2 / (3.0 * np.maximum(longest, 1e-12))  # coincident feet: area 0, margin 0
+
+
+def stance_margin(
+    feet_xy: np.ndarray,
+    swing_leg: np.ndarray | int,
+    point: str,
+    base_state: np.ndarray | None = None,
+) -> np.ndarray:
+    """Support margin of stances ``(..., 4, 2)`` for the swing of ``swing_leg``.
+
+    ``point`` is where the torso is taken to be during the swing: ``torso`` the estimated
+    torso of the stance (mean of the four feet; 0 on the diagonal of a square stance, so a
+    crawl that does not shift its torso has no margin), ``support_centroid`` the centroid of
+    the three stance feet, where a crawl gait shifts the torso before it lifts a foot (the
+    margin then measures how wide the support triangle is: about 0.3 m in robosimian's base
+    state, less when a foot is staggered or far to the side). ``base_state`` places the
+    estimated torso of a robot whose torso is not centred over its base-state feet
+    (``estimate_torso``).
+    """
+    f = np.asarray(feet_xy, dtype=np.float64)[..., :2]
+    if point == "torso":
+        p = estimate_torso(f, base_state)[..., :2]
+    else:
+        swing = np.broadcast_to(np.asarray(swing_leg) - 1, f.shape[:-2])
+        p = (
+            f.sum(axis=-2) - np.take_along_axis(f, swing[..., None, None], axis=-2)[..., 0, :]
+        ) / 3.0
+    return support_margin(f, swing_leg, p)

@@ -92,62 +92,21 @@ def kinematically_valid(feet_xy: np.ndarray, pair_distance: np.ndarray) -> np.nd
     return ~(reasons["crossed"] | reasons["mirrored"] | reasons["distance"])
 
 
-# partners of each limb index: across the left-right segment and along the front-back one
-_LR_PARTNER = (1, 0, 3, 2)
-_FB_PARTNER = (3, 2, 1, 0)
-
-
-def _side(ax: float, ay: float, bx: float, by: float) -> tuple[float, float, float]:
-    """Coefficients (kx, ky, k0) of the linear function c -> (B - A) x (c - A)."""
-    ex, ey = bx - ax, by - ay
-    return -ey, ex, ey * ax - ex * ay
-
-
 def move_is_valid(
-    feet_xy: np.ndarray, leg: int, cand_xy: np.ndarray, pair_distance: np.ndarray
+    feet_xy: np.ndarray, leg: int | np.ndarray, cand_xy: np.ndarray, pair_distance: np.ndarray
 ) -> np.ndarray:
-    """``kinematically_valid`` of ``feet_xy`` ``(4, 2)``, limb ``leg`` moved to each ``cand_xy``.
+    """``kinematically_valid`` of the stances ``feet_xy`` with limb ``leg`` moved to each
+    ``cand_xy`` ``(n, 2|3)``: ``(n,)`` booleans.
 
-    Assumes the three feet that stay are valid among themselves (as in any searched
-    state) and then gives the same answer as building the ``n`` stances and calling
-    ``kinematically_valid``. Every test involving the moving foot c is linear in c (the
-    side of a fixed line, the signed area) or quadratic through |c|^2 (distances), so one
-    ``(n, 2) @ (2, 10)`` product does all the array work: the step planner's inner loop.
+    ``feet_xy`` is one stance ``(4, 2|3)`` or one per move ``(n, 4, 2|3)``, ``leg`` one limb
+    (1..4) or one per move ``(n,)``: the step search scores a batch of expansions, each with
+    its own stance and limb, in one call.
     """
-    f = [(float(x), float(y)) for x, y in np.asarray(feet_xy, dtype=np.float64)[:, :2]]
     c = np.asarray(cand_xy, dtype=np.float64)[:, :2]
-    i = leg - 1
-    cols: list[tuple[float, float, float]] = []
-    d1: list[float] = []
-    for partner in (_LR_PARTNER[i], _FB_PARTNER[i]):
-        a, b = (f[k] for k in range(4) if k not in (i, partner))
-        p = f[partner]
-        ab = _side(*a, *b)
-        d1.append(ab[0] * p[0] + ab[1] * p[1] + ab[2])  # side of P on line A-B
-        cols += [ab, _side(*p, *a), _side(*p, *b)]
-    # signed area 2A = D1 x D2 with D1 = FL - BR, D2 = FR - BL; c enters one of them with sign s
-    (x0, y0), (x1, y1), (x2, y2), (x3, y3) = f
-    if i in (0, 2):
-        s, (rx, ry) = (1.0, (-x2, -y2)) if i == 0 else (-1.0, (x0, y0))
-        dx, dy = x1 - x3, y1 - y3
-        cols.append((s * dy, -s * dx, rx * dy - ry * dx))
-    else:
-        s, (rx, ry) = (1.0, (-x3, -y3)) if i == 1 else (-1.0, (x1, y1))
-        dx, dy = x0 - x2, y0 - y2
-        cols.append((-s * dy, s * dx, dx * ry - dy * rx))
-    others = [k for k in range(4) if k != i]
-    for k in others:  # |c - f_k|^2 = |c|^2 - 2 c . f_k + |f_k|^2
-        cols.append((-2.0 * f[k][0], -2.0 * f[k][1], f[k][0] ** 2 + f[k][1] ** 2))
-    m = np.array(cols)  # (10, 3)
-    v = c @ m[:, :2].T + m[:, 2]
-    rng = np.asarray(pair_distance, dtype=np.float64)[i, others]
-    cx, cy = c[:, 0], c[:, 1]
-    d2 = v[:, 7:] + (cx * cx + cy * cy)[:, None]
-    ok = ((d2 >= rng[:, 0] ** 2) & (d2 <= rng[:, 1] ** 2)).all(axis=1)
-    for t, first in ((0, d1[0]), (3, d1[1])):  # segments meet when both straddle each other
-        ok &= ~((first * v[:, t] <= 0) & (v[:, t + 1] * v[:, t + 2] <= 0))
-    ok &= v[:, 6] < 0
-    return ok
+    n = len(c)
+    moved = np.array(np.broadcast_to(np.asarray(feet_xy, dtype=np.float64)[..., :2], (n, 4, 2)))
+    moved[np.arange(n), np.broadcast_to(np.asarray(leg) - 1, (n,))] = c
+    return kinematically_valid(moved, pair_distance)
 
 
 def _barycentric_grid(n: int) -> np.ndarray:
@@ -158,48 +117,45 @@ def _barycentric_grid(n: int) -> np.ndarray:
     return np.column_stack([1.0 - a - b, a, b])
 
 
-_GRID = _barycentric_grid(12)  # 91 points: a spacing of 1/12 of the triangle
-
-
-def triangle_samples(tri_xy: np.ndarray, margin: float) -> np.ndarray:
-    """``(k, 2)`` points of a barycentric grid over the triangle ``tri_xy`` ``(3, 2)`` that
-    lie at least ``margin`` inside it (k may be 0; a degenerate triangle has none)."""
-    t = np.asarray(tri_xy, dtype=np.float64)[:, :2]
-    pts = _GRID @ t
-    return pts[triangle_margin(pts, t) >= margin]
+_GRID = _barycentric_grid(12)  # (91, 3) weights: a spacing of 1/12 of the triangle
 
 
 def plane_offsets_moved(feet_xyz: np.ndarray, cand_xyz: np.ndarray, max_tilt: float) -> np.ndarray:
-    """``(n, 5)``: the heights of the four feet ``feet_xyz`` ``(4, 3)`` and of each landing
-    ``cand_xyz`` ``(n, 3)`` above the least-squares plane through those five points, its
-    tilt clipped to ``max_tilt`` (rad): what is left for the limbs once the torso has tilted
-    as far as it may towards the plane of its feet. The same numbers as the gait's
-    ``support_region.plane_offsets`` on the five points, one landing per row: the plane's
-    sums are the four fixed feet's plus the landing's, so a 2x2 solve per row."""
-    f = np.asarray(feet_xyz, dtype=np.float64)[:, :3]
-    c = np.asarray(cand_xyz, dtype=np.float64)[:, :3].T  # (3, n)
-    # the step planner's inner loop: the four fixed feet's sums once, the landing's added
-    # per row, in few numpy calls (each costs more than its arithmetic at n ~ 20)
-    mean = (f.sum(axis=0)[:, None] + c) / 5.0  # (3, n)
-    second = (f.T @ f)[:, :, None] + c[:, None, :] * c[None, :, :]  # (3, 3, n): sum p p^T
-    v = second - 5.0 * mean[:, None, :] * mean[None, :, :]  # centred second moments
-    vxx, vyy, vxy, vxz, vyz = v[0, 0], v[1, 1], v[0, 1], v[0, 2], v[1, 2]
+    """``(n, 5)``: the heights of the four feet ``feet_xyz`` (one stance ``(4, 3)`` or one
+    per landing ``(n, 4, 3)``) and of each landing ``cand_xyz`` ``(n, 3)`` above the
+    least-squares plane through those five points, its tilt clipped to ``max_tilt`` (rad):
+    what is left for the limbs once the torso has tilted as far as it may towards the plane
+    of its feet. The same numbers as the gait's ``support_region.plane_offsets`` on the
+    five points, one landing per row: the plane's sums are the four feet's plus the
+    landing's, so a 2x2 solve per row, in a few array operations for the whole batch."""
+    c = np.asarray(cand_xyz, dtype=np.float64)[:, :3]  # (n, 3)
+    f = np.broadcast_to(np.asarray(feet_xyz, dtype=np.float64)[..., :3], (len(c), 4, 3))
+    mean = (f.sum(axis=1) + c) / 5.0  # (n, 3)
+    d = f - mean[:, None, :]  # (n, 4, 3): the feet from the centroid
+    e = c - mean  # (n, 3): the landing
+    # centred second moments (x, y against x, y, z) of the five points
+    v = np.einsum("nki,nkj->nij", d[..., :2], d) + e[:, :2, None] * e[:, None, :]  # (n, 2, 3)
+    vxx, vyy, vxy, vxz, vyz = v[:, 0, 0], v[:, 1, 1], v[:, 0, 1], v[:, 0, 2], v[:, 1, 2]
     det = vxx * vyy - vxy * vxy
     inv = (det > 1e-12) / np.maximum(det, 1e-12)  # five points on a line: no plane (0)
     gx, gy = (vyy * vxz - vxy * vyz) * inv, (vxx * vyz - vxy * vxz) * inv
     clip = np.minimum(1.0, math.tan(max_tilt) / np.maximum(np.hypot(gx, gy), 1e-300))
     gx, gy = gx * clip, gy * clip
-    out = np.empty((c.shape[1], 5))
-    d = f[:, :, None] - mean[None, :, :]  # (4 feet, 3, n): the fixed feet from the centroid
-    out[:, :4] = (d[:, 2] - gx * d[:, 0] - gy * d[:, 1]).T
-    e = c - mean  # the landing
-    out[:, 4] = e[2] - gx * e[0] - gy * e[1]
+    out = np.empty((len(c), 5))
+    out[:, :4] = d[..., 2] - gx[:, None] * d[..., 0] - gy[:, None] * d[..., 1]
+    out[:, 4] = e[:, 2] - gx * e[:, 0] - gy * e[:, 1]
     return out
+
+
+# the three limbs (index) that stay when limb index i moves, and the five range circles'
+# limbs: the four feet now and the landing
+_STAY = np.array([[1, 2, 3], [0, 2, 3], [0, 1, 3], [0, 1, 2]])
+_CIRCLES = np.array([[0, 1, 2, 3, i] for i in range(4)])
 
 
 def torso_can_shift(
     feet_xy: np.ndarray,
-    leg: int,
+    leg: int | np.ndarray,
     cand_xy: np.ndarray,
     yaw: np.ndarray,
     base_state: np.ndarray,
@@ -209,14 +165,18 @@ def torso_can_shift(
     vertical_range: float | VerticalReach | None = None,
     max_tilt: float = 0.0,
     offsets: np.ndarray | None = None,
+    row: np.ndarray | None = None,
 ) -> np.ndarray:
     """``(n,)``: whether the crawl gait can place the torso for limb ``leg`` moving from
-    ``feet_xy`` ``(4, 2|3)`` to each ``cand_xy`` ``(n, 2|3)``: some point at least ``margin``
+    ``feet_xy`` to each ``cand_xy`` ``(n, 2|3)``: some point at least ``margin``
     inside the triangle of the three feet that stay lies in all five range circles (the
     four feet now and the landing, each centred on the foot minus its base-state offset
     turned to the torso heading ``yaw`` (n,); ``quadnav.gait.support_region.torso_target``'s
     region). ``reach_margin`` shrinks the circles: the point must be that far inside every
-    limb's range, not on its rim, so the IK keeps some slack.
+    limb's range, not on its rim, so the IK keeps some slack. ``feet_xy`` is one stance
+    ``(4, 2|3)`` and ``leg`` one limb (1..4), or ``b`` of each, ``(b, 4, 2|3)`` and ``(b,)``,
+    with ``row`` ``(n,)`` saying which of them each move starts from (the step search's
+    batch of expansions: each stance's triangle is sampled once, not once per move).
 
     **3-D reach**: with ``vertical_range`` (``Reach.vertical``, the sampled profile, or
     the number ``RobotSpec.vertical_range``, its ellipse) and feet and
@@ -232,25 +192,30 @@ def torso_can_shift(
 
     Tested on a grid of points of the triangle, so a region smaller than the grid's spacing
     (1/12 of the triangle) can be missed: the rule errs towards rejecting."""
-    f = np.asarray(feet_xy, dtype=np.float64)
     c = np.asarray(cand_xy, dtype=np.float64)
-    i = leg - 1
-    pts = triangle_samples(f[[k for k in range(4) if k != i], :2], margin)
-    if len(pts) == 0:
-        return np.zeros(len(c), dtype=bool)
+    n = len(c)
+    fb = np.asarray(feet_xy, dtype=np.float64)
+    if fb.ndim == 2:  # one stance
+        fb, row = fb[None], np.zeros(n, dtype=np.int64)
+    lb = np.broadcast_to(np.asarray(leg, dtype=np.int64) - 1, fb.shape[:1])
+    # each stance's staying triangle and its grid points at least `margin` inside it
+    tri = np.take_along_axis(fb[..., :2], _STAY[lb][..., None], axis=1)  # (b, 3, 2)
+    grid = np.einsum("gk,bkd->bgd", _GRID, tri)  # (b, g, 2)
+    usable = triangle_margin(grid, tri[:, None]) >= margin  # (b, g)
+    f, li, pts, inside = fb[row], lb[row], grid[row], usable[row]
     base = np.asarray(base_state, dtype=np.float64)
-    limbs = [0, 1, 2, 3, i]
+    limbs = _CIRCLES[li]  # (n, 5)
     cs, sn = np.cos(yaw)[:, None], np.sin(yaw)[:, None]  # (n, 1)
     # circle centres (n, 5): each foot (the landing last) minus its turned base-state offset
-    fx = np.concatenate([np.broadcast_to(f[:, 0], (len(c), 4)), c[:, :1]], axis=1)
-    fy = np.concatenate([np.broadcast_to(f[:, 1], (len(c), 4)), c[:, 1:2]], axis=1)
+    fx = np.concatenate([f[..., 0], c[:, :1]], axis=1)
+    fy = np.concatenate([f[..., 1], c[:, 1:2]], axis=1)
     bx, by = base[limbs, 0], base[limbs, 1]
     cx, cy = fx - (cs * bx - sn * by), fy - (sn * bx + cs * by)
     radius = np.asarray(range_radius, dtype=np.float64)[limbs]
-    if vertical_range is not None and f.shape[1] >= 3 and c.shape[1] >= 3:
+    if vertical_range is not None and f.shape[-1] >= 3 and c.shape[1] >= 3:
         dz = plane_offsets_moved(f, c, max_tilt) if offsets is None else offsets  # (n, 5)
         radius = effective_range_radius(radius, dz, vertical_range)
     r2 = np.maximum(radius - reach_margin, 0.0) ** 2
-    dx = pts[:, 0, None, None] - cx  # (k, n, 5)
-    dy = pts[:, 1, None, None] - cy
-    return ((dx * dx + dy * dy) <= r2).all(axis=2).any(axis=0)
+    dx = pts[:, :, None, 0] - cx[:, None, :]  # (n, g, 5)
+    dy = pts[:, :, None, 1] - cy[:, None, :]
+    return (((dx * dx + dy * dy) <= r2[:, None, :]).all(axis=2) & inside).any(axis=1)

@@ -11,7 +11,9 @@ from step_fixtures import BASE, flat_maps, make_reach, make_robot, straight_path
 from quadnav.errors import ConfigError, StageFailure
 from quadnav.maps.scatter import build_scatter
 from quadnav.maps.terrain import TerrainMaps
-from quadnav.planning.steps.astar import AStarStepPlanner, stance_margin
+from quadnav.planning.steps.astar import AStarStepPlanner
+from quadnav.planning.steps.heuristic import step_cost_rate
+from quadnav.planning.steps.stability import stance_margin
 from quadnav.planning.steps.path_track import PathTrack
 from quadnav.planning.steps.torso_estimate import base_state_feet, estimate_torso
 from quadnav.planning.steps.validity import kinematically_valid
@@ -240,7 +242,7 @@ def test_the_local_cost_to_go_knows_the_costly_end(robot, reach):
     planner = AStarStepPlanner()
     track = PathTrack(path.poses)
     radius = [float(r) for r in reach.foot_radius]
-    rate = planner._step_cost_rate(maps.scatter, track, np.array(BASE), radius, DL)
+    rate = step_cost_rate(planner.cfg, maps.scatter, track, np.array(BASE), radius, DL)
     free = 4 * (20.0 + 5.0) * GRANULARITY**2 / 12.0 / DL
     costly = free + 4 * 0.6 / DL
     x = track.xy[:, 0]
@@ -249,9 +251,10 @@ def test_the_local_cost_to_go_knows_the_costly_end(robot, reach):
     mean0 = float(track.mean_rate_to_go(rate)[0])
     assert free + 0.2 * (costly - free) < mean0 < free + 0.5 * (costly - free)
     goal = (4.0, 0.0, 0.0)
-    local = planner.plan(maps, path, robot, reach, (0.0, 0.0, 0.0), goal)
+    # one state at a time: how wide the search goes is the heuristic's doing
+    local = AStarStepPlanner(expand_batch=1).plan(maps, path, robot, reach, (0.0, 0.0, 0.0), goal)
     assert local.expansions <= 3 * local.n_steps  # (145 expansions for 72 steps)
-    median = AStarStepPlanner(h_cost_to_go=False, max_expansions=1000)
+    median = AStarStepPlanner(h_cost_to_go=False, max_expansions=1000, expand_batch=1)
     with pytest.raises(StageFailure):  # (> 4000 expansions: it spreads wide before x = 3)
         median.plan(maps, path, robot, reach, (0.0, 0.0, 0.0), goal)
 

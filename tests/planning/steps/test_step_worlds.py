@@ -168,7 +168,15 @@ def test_every_step_leaves_the_crawl_a_torso_position():
     shift check (the default) every step's support region is non-empty. (The body path of
     a body planner without the turning cost, whose heading wiggles: the smoother default
     route leaves the report's planner no such landing on this world.)"""
-    inputs = Inputs("fractal", "seed=1", *GENTLE_FRACTAL_OVERRIDES, "planner.body.w_turn=0")
+    # (and the report's desired heading, turn_limit=false: the turn limit alone leaves the
+    # report's planner no such landing here either)
+    inputs = Inputs(
+        "fractal",
+        "seed=1",
+        *GENTLE_FRACTAL_OVERRIDES,
+        "planner.body.w_turn=0",
+        "planner.steps.turn_limit=false",
+    )
     plan = inputs.plan()
     assert empty_support_regions(inputs, plan) == 0
     cfg = inputs.cfg.planner.steps.copy()

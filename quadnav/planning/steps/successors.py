@@ -1,0 +1,327 @@
+"""The step search's model: what a state's successors are, what each costs, which are valid.
+
+A state is ``(i, j, k, l, leg_to_move)``: scatter-list indices of the four feet (limb order
+1..4) and the limb that moves next. ``StepModel.expand`` takes a batch of states and
+returns every successor of every one of them as flat arrays, scored in one vectorised pass
+(a search expands ~20 candidates per state, and numpy's per-call overhead, not the
+arithmetic, was the cost of scoring one state at a time). For each state:
+
+1. the desired foothold (Algorithm 6): the moving limb's base-state foot with the torso
+   shifted along the body path from the point closest to the estimated torso (by dL, or
+   ``dL (1 - m/4)`` for the m-th limb of a cycle with ``phase_correction``);
+2. the candidates: the scatter list's footholds within the limb's successor radius of it,
+   within ``max_height_diff_m`` of the terrain under it;
+3. the rules, in order, each counting what it refuses (``REJECTIONS``):
+   State-Is-Kinematically-Valid (``validity.move_is_valid``); the torso shift
+   (``validity.torso_can_shift``: some point of the staying feet's triangle, shrunk by the
+   robot's support margin, in all five range circles at the heading the gait will take,
+   with 3-D reach); the limb clearance (``limb_clearance.LimbClearance``); the closed
+   loop's banned moves (the planner's loop checks those);
+4. the step cost (Algorithm 6's hybrid parabola along and across the desired heading, the
+   foothold cost, the stability hinge on the next swing's support triangle) and the
+   heuristic of the estimated torso after the move.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from quadnav.maps.terrain import TerrainMaps
+from quadnav.planning.steps.heuristic import StepHeuristic
+from quadnav.planning.steps.limb_clearance import LimbClearance
+from quadnav.planning.steps.path_track import PathTrack
+from quadnav.planning.steps.stability import centroid_margin_moved, stance_margin
+from quadnav.planning.steps.torso_estimate import base_offset
+from quadnav.planning.steps.validity import move_is_valid, plane_offsets_moved, torso_can_shift
+from quadnav.robot.spec import Reach, RobotSpec
+
+# why a candidate foothold was turned down: beyond max_height_diff_m of the terrain under the
+# desired foothold; State-Is-Kinematically-Valid; no torso shift serves it; the limb standing
+# there would touch the terrain; a move the closed loop banned
+REJECTIONS = ("height", "kinematics", "torso_shift", "limb_clearance", "banned")
+# sign with which each foot enters v = (FL - BL) + (FR - BR) (the torso yaw's vector)
+_YAW_SIGN = np.array([1.0, 1.0, -1.0, -1.0])
+
+
+@dataclass(frozen=True)
+class Torso:
+    """The estimated torso of a state and the sums its successors update (one foot moves).
+
+    ``x, y, yaw``: Get-Estimated-Torso-XY-Yaw; ``sx, sy``: the sums of the feet;
+    ``vx, vy``: the yaw's vector; ``k_sin, k_cos``: the 2-D Kabsch fit's sums of the base
+    state against the feet (the heading the gait will use)."""
+
+    x: float
+    y: float
+    yaw: float
+    sx: float
+    sy: float
+    vx: float
+    vy: float
+    k_sin: float
+    k_cos: float
+
+
+@dataclass(frozen=True)
+class Successors:
+    """Every successor of a batch of states, flat: successor ``r`` comes from the batch's
+    state ``parent[r]``, lands its moving foot on foothold ``landing[r]``, costs
+    ``step_cost[r]`` and has heuristic ``h[r]``; ``progress[b]`` is state b's arc length
+    along the body path."""
+
+    parent: np.ndarray
+    landing: np.ndarray
+    step_cost: np.ndarray
+    h: np.ndarray
+    progress: list[float]
+
+
+class StepModel:
+    """The search model of one plan: tables built once, ``expand`` per batch of states.
+
+    ``c``: the planner's config; ``dl``, ``target_m``: the step length and stability target
+    resolved against the robot; ``order``: the step order."""
+
+    def __init__(
+        self,
+        c,
+        maps: TerrainMaps,
+        track: PathTrack,
+        robot: RobotSpec,
+        reach: Reach,
+        heuristic: StepHeuristic,
+        dl: float,
+        target_m: float,
+        order: tuple[int, ...],
+    ) -> None:
+        self.c = c
+        self.maps = maps
+        self.track = track
+        self.heuristic = heuristic
+        self.dl, self.target_m, self.order = dl, target_m, order
+        self.pos_of = {leg: m for m, leg in enumerate(order)}
+        scatter = maps.scatter
+        self.xy, self.xyz, self.z = scatter.xy, scatter.xyz, scatter.points[:, 2]
+        self.xy_l = self.xy.tolist()
+        self.cost = scatter.cost
+        self.tree = scatter.tree
+        self.base = robot.base_state
+        self.base_l = self.base.tolist()
+        # the torso origin relative to the feet's mean (0 for a centred base state), torso frame
+        self.bc = (-self.base.mean(axis=0)).tolist()
+        self.base_c = self.base - self.base.mean(axis=0)  # the base state about its centre
+        self.base_c_l = self.base_c.tolist()
+        # a step turns the torso by at most the angle that moves the farthest base-state
+        # foot by dL (robosimian: 0.175 m at 0.91 m, 11 degrees)
+        self.max_turn = dl / max(float(np.hypot(*self.base_c.T).max()), 1e-9)
+        self.pair = np.asarray(reach.pair_distance, dtype=np.float64)
+        self.range_r = np.asarray(reach.range_radius, dtype=np.float64)
+        self.shift_margin = float(robot.support_margin)
+        # 3-D reach in the shift check: circles shrunk by each foot's vertical offset
+        # (the profile sampled from the model when the reach has one, else the ellipse)
+        self.vrange = (
+            (reach.vertical if reach.vertical is not None else float(robot.vertical_range))
+            if c.shift_3d
+            else None
+        )
+        self.radius = np.array(
+            [float(c.successor_radius)] * 4
+            if c.successor_radius is not None
+            else [float(r) for r in reach.foot_radius]
+        )
+        self.clearance = (
+            LimbClearance(maps.height, reach.underside, c.limb_clearance_m)
+            if c.limb_clearance_m is not None and reach.underside is not None
+            else None
+        )
+
+    # ---- one state -------------------------------------------------------------------------
+    def torso(self, key: tuple[int, ...]) -> Torso:
+        """The estimated torso of state ``key`` (scalar arithmetic: one call per pop)."""
+        (x0, y0), (x1, y1), (x2, y2), (x3, y3) = (self.xy_l[k] for k in key[:4])
+        sx, sy = x0 + x1 + x2 + x3, y0 + y1 + y2 + y3
+        vx, vy = x0 - x3 + x1 - x2, y0 - y3 + y1 - y2
+        yaw = math.atan2(vy, vx)
+        k_sin = k_cos = 0.0
+        if self.c.w_shift > 0:  # the Kabsch sums of this stance (see the shift check)
+            for (a, b), (fx, fy) in zip(
+                self.base_c_l, ((x0, y0), (x1, y1), (x2, y2), (x3, y3)), strict=True
+            ):
+                k_sin += a * fy - b * fx
+                k_cos += a * fx + b * fy
+        bcx, bcy = self.bc
+        cs, sn = math.cos(yaw), math.sin(yaw)
+        x = 0.25 * sx + cs * bcx - sn * bcy
+        y = 0.25 * sy + sn * bcx + cs * bcy
+        return Torso(x, y, yaw, sx, sy, vx, vy, k_sin, k_cos)
+
+    def is_goal_turn(self, key: tuple[int, ...]) -> bool:
+        """Whether the goal may be taken at this state (only after whole cycles, with
+        ``full_cycle_goal``: the robot ends standing square)."""
+        return not self.c.full_cycle_goal or self.pos_of[key[4]] == 0
+
+    def next_leg(self, key: tuple[int, ...]) -> int:
+        return self.order[(self.pos_of[key[4]] + 1) % 4]
+
+    # ---- a batch of states -----------------------------------------------------------------
+    def expand(
+        self, keys: list[tuple[int, ...]], torsos: list[Torso], rejected: dict[str, int]
+    ) -> Successors:
+        """Every valid successor of the states ``keys`` (with their ``torsos``), scored;
+        ``rejected`` counts the candidates each rule turned down."""
+        c, track = self.c, self.track
+        b = len(keys)
+        legs = np.array([k[4] for k in keys], dtype=np.int64)
+        li_l = (legs - 1).tolist()
+        feet_idx = np.array([k[:4] for k in keys], dtype=np.int64)  # (b, 4)
+        t_xy = np.array([(t.x, t.y) for t in torsos])
+        s_t = np.atleast_1d(track.project(t_xy)).tolist()
+        # desired footholds (Algorithm 6): base-state foot with the torso shifted along the path
+        desired, frame, tangent, zd = [], [], [], []
+        for key, torso, s, li in zip(keys, torsos, s_t, li_l, strict=True):
+            m = self.pos_of[key[4]]
+            shift = self.dl * (1.0 - m / 4.0) if c.phase_correction else self.dl
+            px, py, pyaw = track.pose_at(s + shift)
+            # the desired heading turns at most max_turn from the torso's: where the body
+            # path turns faster than a crawl can (a lattice turn of 22.5 deg per 0.1 m, a
+            # turn on the spot), footholds at the path's heading would ask one step for the
+            # whole turn, which no torso shift serves
+            turn = (pyaw - torso.yaw + math.pi) % (2.0 * math.pi) - math.pi
+            if c.turn_limit and abs(turn) > self.max_turn:
+                pyaw = torso.yaw + math.copysign(self.max_turn, turn)
+            bx, by = self.base_l[li]
+            cs, sn = math.cos(pyaw), math.sin(pyaw)
+            dx, dy = px + cs * bx - sn * by, py + sn * bx + cs * by
+            desired.append((dx, dy))
+            frame.append((dx, dy, cs, sn))
+            tangent.append(track.tangent_at(s))
+            # a leg reaches only so far up or down from the terrain under its desired foothold
+            h = _height_at(self.maps.height, dx, dy)
+            zd.append(h if math.isfinite(h) else float(self.z[key[li]]))
+        near = self.tree.query_ball_point(np.array(desired), self.radius[legs - 1])
+        counts = [len(n) for n in near]
+        n_all = sum(counts)
+        out = Successors(
+            np.zeros(0, np.int64), np.zeros(0, np.int64), np.zeros(0), np.zeros(0), s_t
+        )
+        if n_all == 0:
+            return out
+        cand = np.fromiter((j for n in near for j in n), dtype=np.int64, count=n_all)
+        row = np.repeat(np.arange(b), counts)
+        keep = np.abs(self.z[cand] - np.asarray(zd)[row]) <= c.max_height_diff_m
+        rejected["height"] += n_all - int(keep.sum())
+        cand, row = cand[keep], row[keep]
+        if not len(cand):
+            return out
+        feet_xy = self.xy[feet_idx]  # (b, 4, 2)
+        ok = move_is_valid(feet_xy[row], legs[row], self.xy[cand], self.pair)
+        rejected["kinematics"] += len(cand) - int(ok.sum())
+        cand, row = cand[ok], row[ok]
+        if not len(cand):
+            return out
+        li = legs[row] - 1
+        cxy = self.xy[cand]
+        moving = feet_xy[row, li]  # (n, 2): where the moving foot stands now
+        vx = np.array([t.vx for t in torsos])[row]
+        vy = np.array([t.vy for t in torsos])[row]
+        sg = _YAW_SIGN[li]
+        # the estimated torso yaw after the move, from the sums (one foot changed)
+        nyaw = np.arctan2(
+            vy + sg * (cxy[:, 1] - moving[:, 1]), vx + sg * (cxy[:, 0] - moving[:, 0])
+        )
+        feet_xyz = self.xyz[feet_idx]  # (b, 4, 3)
+        # each foot's height above the plane of the four and the landing (the torso
+        # tilted towards it as far as the gait may): the 3-D reach and the limb
+        # clearance's level both read it
+        offsets = (
+            plane_offsets_moved(feet_xyz[row], self.xyz[cand], c.shift_max_tilt_rad)
+            if self.vrange is not None or self.clearance is not None
+            else None
+        )
+        penalty = None
+        yaw = nyaw
+        if c.w_shift > 0:
+            # the heading the gait will use: the 2-D Kabsch fit of the base state to the
+            # new stance (fit_torso_xy_yaw), linear in each foot, so one foot's update
+            ax, ay = self.base_c[li, 0], self.base_c[li, 1]
+            ddx, ddy = cxy[:, 0] - moving[:, 0], cxy[:, 1] - moving[:, 1]
+            k_sin = np.array([t.k_sin for t in torsos])[row]
+            k_cos = np.array([t.k_cos for t in torsos])[row]
+            yaw = np.arctan2(k_sin + ax * ddy - ay * ddx, k_cos + ax * ddx + ay * ddy)
+            three_d = self.vrange is not None
+            ok = torso_can_shift(
+                feet_xyz if three_d else feet_xy,
+                legs,
+                self.xyz[cand] if three_d else cxy,
+                yaw,
+                self.base,
+                self.range_r,
+                self.shift_margin,
+                c.shift_reach_margin_m,
+                self.vrange,
+                c.shift_max_tilt_rad,
+                offsets if three_d else None,
+                row,
+            )
+            if math.isinf(c.w_shift):
+                rejected["torso_shift"] += len(cand) - int(ok.sum())
+                sel = ok
+            else:
+                penalty = np.where(ok, 0.0, c.w_shift)
+                sel = None
+            if sel is not None:
+                cand, row, li, cxy, moving, nyaw, yaw = (
+                    a[sel] for a in (cand, row, li, cxy, moving, nyaw, yaw)
+                )
+                if offsets is not None:
+                    offsets = offsets[sel]
+        if self.clearance is not None and len(cand):
+            # the limb standing there must clear the faces around it (its shin leans out)
+            ok = self.clearance.ok(li, self.xyz[cand], yaw, offsets[:, 4])
+            rejected["limb_clearance"] += len(cand) - int(ok.sum())
+            cand, row, li, cxy, moving, nyaw = (a[ok] for a in (cand, row, li, cxy, moving, nyaw))
+            if penalty is not None:
+                penalty = penalty[ok]
+        if not len(cand):
+            return out
+        # the parabola's X, Y are along and across the desired torso heading (the report's
+        # world X, Y for a robot heading along +x): a sideways dodge can be cheaper than an
+        # overshoot
+        dx, dy, cs, sn = np.array(frame)[row].T
+        wx, wy = cxy[:, 0] - dx, cxy[:, 1] - dy
+        ex, ey = cs * wx + sn * wy, cs * wy - sn * wx
+        step_cost = c.w_x * ex * ex + c.w_y * ey * ey + c.w_c * self.cost[cand]
+        if penalty is not None:
+            step_cost = step_cost + penalty
+        if c.w_stability > 0:
+            next_legs = np.array([self.next_leg(k) for k in keys])[row]
+            if c.stability_point == "support_centroid":
+                margin = centroid_margin_moved(feet_xy[row], li + 1, next_legs, cxy)
+            else:
+                new_feet = feet_xy[row].copy()
+                new_feet[np.arange(len(cand)), li] = cxy
+                margin = stance_margin(new_feet, next_legs, "torso", self.base)
+            step_cost = step_cost + c.w_stability * np.maximum(0.0, self.target_m - margin)
+        # the estimated torso position after the move
+        sums = np.array([(t.sx, t.sy) for t in torsos])[row]
+        ntx = 0.25 * (sums[:, 0] - moving[:, 0] + cxy[:, 0])
+        nty = 0.25 * (sums[:, 1] - moving[:, 1] + cxy[:, 1])
+        if self.bc[0] or self.bc[1]:  # an off-centre torso: the rotated base-state mean taken off
+            off = base_offset(self.base, nyaw)
+            ntx, nty = ntx - off[:, 0], nty - off[:, 1]
+        parent_near = np.column_stack([s_t, t_xy, tangent])[row]  # (n, 5): s, x, y, ux, uy
+        h = self.heuristic(ntx, nty, nyaw, tuple(parent_near.T))
+        return Successors(row, cand, step_cost, h, s_t)
+
+
+def _height_at(height, x: float, y: float) -> float:
+    """Height of the cell nearest to (x, y) (NaN outside the map or where unknown)."""
+    ix = round((x - height.origin[0]) / height.resolution)
+    iy = round((y - height.origin[1]) / height.resolution)
+    ny, nx = height.shape
+    if 0 <= ix < nx and 0 <= iy < ny:
+        return float(height.data[iy, ix])
+    return math.nan
