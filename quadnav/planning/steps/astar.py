@@ -141,7 +141,13 @@ HEURISTICS = ("path", "report")
 
 
 class AStarStepPlanner(StepPlanner):
-    """A* over foothold indices; see the module docstring for the search."""
+    """A* over foothold indices; see the module docstring for the search.
+
+    ``model`` is the search model's class: a subclass of ``StepModel`` changes what a
+    state's successors are or cost, and keeps the loop (benchmarks/reference_steps.py
+    scores them one candidate at a time, in plain Python, as a reference)."""
+
+    model: type[StepModel] = StepModel
 
     def __init__(self, **params) -> None:
         unknown = set(params) - set(AStarStepPlannerConfig.__dataclass_fields__)
@@ -322,7 +328,7 @@ class AStarStepPlanner(StepPlanner):
             else [float(r) for r in reach.foot_radius]
         )
         heuristic = StepHeuristic(c, scatter, track, base, radius, dl, goal)
-        model = StepModel(c, maps, track, robot, reach, heuristic, dl, target_m, order)
+        model = self.model(c, maps, track, robot, reach, heuristic, dl, target_m, order)
 
         if stance is None:
             # initial footholds: the scatter points nearest the base-state feet at the start

@@ -13,8 +13,8 @@ from quadnav.maps.scatter import build_scatter
 from quadnav.maps.terrain import TerrainMaps
 from quadnav.planning.steps.astar import AStarStepPlanner
 from quadnav.planning.steps.heuristic import step_cost_rate
-from quadnav.planning.steps.stability import stance_margin
 from quadnav.planning.steps.path_track import PathTrack
+from quadnav.planning.steps.stability import stance_margin
 from quadnav.planning.steps.torso_estimate import base_state_feet, estimate_torso
 from quadnav.planning.steps.validity import kinematically_valid
 

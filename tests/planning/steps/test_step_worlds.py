@@ -15,6 +15,7 @@ from quadnav.maps.cost import CostModel
 from quadnav.maps.height import HeightMapper
 from quadnav.maps.terrain import terrain_maps
 from quadnav.planning.body.base import BodyPlanner
+from quadnav.planning.steps.astar import AStarStepPlanner
 from quadnav.planning.steps.base import StepPlanner
 from quadnav.planning.steps.torso_estimate import estimate_torso
 from quadnav.planning.steps.validity import kinematically_valid
@@ -186,3 +187,40 @@ def test_every_step_leaves_the_crawl_a_torso_position():
     cfg.w_shift = 10.0  # a price instead of a ban: paid nowhere here, as alternatives exist
     priced = inputs.plan(build(cfg, StepPlanner, "planner/steps"))
     assert empty_support_regions(inputs, priced) == 0
+
+
+def test_the_plain_reference_plans_the_same_steps():
+    """benchmarks/reference_steps.py scores every candidate one at a time in plain Python;
+    the vectorised model must make the same plan, step for step, on a world where the
+    height, the 3-D reach and the limb clearance all have their say (a 0.2 m step up)."""
+    from benchmarks.reference_steps import PlainAStar
+
+    inputs = Inputs("step")
+    params = {k: v for k, v in inputs.cfg.planner.steps.items() if k != "_target_"}
+    one = inputs.plan(AStarStepPlanner(**{**params, "expand_batch": 1}))
+    plain = inputs.plan(PlainAStar(**params))
+    np.testing.assert_array_equal(plain.indices, one.indices)
+    assert plain.cost == pytest.approx(one.cost, rel=1e-12)
+    assert plain.rejections == one.rejections
+    assert sum(one.rejections.values()) > 0  # the rules were exercised
+
+
+def test_a_turned_start_turns_over_several_steps():
+    """A start facing away from the goal (the body path turns 22.5 deg per 0.1 m, or on the
+    spot): desired footholds at the path's heading ask the first steps for the whole turn
+    and the search dead-ends or spreads wide; with the turn limit each step turns at most
+    dL over the farthest foot's distance (11 deg) and the plan is found straight away."""
+    inputs = Inputs("flat", "world.start=[2.0,3.0,2.6]", "world.goal=[7.0,3.0,0.0]")
+    plan = inputs.plan()
+    assert plan.expansions < 3 * plan.n_steps
+    turns = np.abs(np.diff(np.unwrap(estimate_torso(all_stances(plan))[:, 2])))
+    assert turns.max() <= 0.175 / np.hypot(0.67, 0.61) + 1e-6  # one step, one foot
+    cfg = inputs.cfg.planner.steps.copy()
+    cfg.turn_limit = False
+    cfg.max_expansions = 10 * plan.expansions
+    with pytest.raises(StageFailure):
+        inputs.plan(build(cfg, StepPlanner, "planner/steps"))
+
+
+def all_stances(plan) -> np.ndarray:
+    return np.concatenate([plan.initial[None], plan.stances])
