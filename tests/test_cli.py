@@ -153,3 +153,18 @@ def test_help_starts_with_what_the_app_does_and_its_exit_codes():
     assert head.startswith("quadnav: plan and walk a quadruped")
     assert "quadnav-report" in head and "Exit codes: 0" in head and "3 a missing" in head
     assert "world: blocks, cinder_blocks, flat" in proc.stdout  # then Hydra's groups
+
+
+def test_a_launcher_or_sweeper_whose_plugin_is_missing_is_a_missing_package():
+    """`experiment=tune_steps` without the [tune] extra: Hydra says it cannot find
+    'hydra/sweeper/optuna'; that is hydra-optuna-sweeper not installed (exit 3), not a config
+    mistake (exit 2). An option Hydra cannot find whose plugin is installed stays a mistake."""
+    from quadnav.app.overrides import PLUGINS, _raise_missing_plugin
+    from quadnav.errors import MissingDependency
+
+    message = "In 'hydra/config': Could not find 'hydra/sweeper/optuna'"
+    with pytest.raises(MissingDependency, match="hydra-optuna-sweeper"):
+        _raise_missing_plugin(message, find_spec=lambda module: None)
+    _raise_missing_plugin(message, find_spec=lambda module: object())  # installed: no raise
+    _raise_missing_plugin("Could not find 'hydra/sweeper/optunaa'", lambda module: None)
+    assert {"hydra/launcher/ray", "hydra/launcher/joblib", "hydra/sweeper/optuna"} <= set(PLUGINS)

@@ -80,12 +80,41 @@ def _is_range_sweep(override: str) -> bool:
     return value.startswith(("range(", "interval(", "glob("))
 
 
+# Hydra plugins quadnav's extras install: a launcher or sweeper option Hydra cannot find is
+# a package missing (when its module is not importable), not a typo in the config
+PLUGINS = {
+    "hydra/launcher/joblib": ("hydra_plugins.hydra_joblib_launcher", "hydra-joblib-launcher"),
+    "hydra/launcher/ray": ("hydra_plugins.hydra_ray_launcher", "hydra-ray-launcher"),
+    "hydra/launcher/submitit_local": (
+        "hydra_plugins.hydra_submitit_launcher",
+        "hydra-submitit-launcher",
+    ),
+    "hydra/launcher/submitit_slurm": (
+        "hydra_plugins.hydra_submitit_launcher",
+        "hydra-submitit-launcher",
+    ),
+    "hydra/sweeper/optuna": ("hydra_plugins.hydra_optuna_sweeper", "hydra-optuna-sweeper"),
+}
+
+
 def _compose_problem(overrides: list[str]) -> str | None:
     try:
         cfg = compose(overrides)
     except (HydraException, OmegaConfBaseException, ValueError) as exc:
+        _raise_missing_plugin(str(exc))
         return _one_line(exc)
     return _build_problem(cfg)
+
+
+def _raise_missing_plugin(message: str, find_spec=None) -> None:
+    """Raise MissingDependency when ``message`` is Hydra not finding a plugin's option and
+    the plugin is not installed (``find_spec``: importlib's, or a stand-in for a test)."""
+    import importlib.util
+
+    find_spec = find_spec or importlib.util.find_spec
+    for option, (module, dist) in PLUGINS.items():
+        if f"Could not find '{option}'" in message and find_spec(module) is None:
+            raise MissingDependency(dist, f"{option} is its Hydra plugin")
 
 
 def _build_problem(cfg) -> str | None:
