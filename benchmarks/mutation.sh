@@ -6,6 +6,7 @@
 #   MUTATION_DIR  where the copy of the tree is made (default /tmp/quadnav-mutation)
 #   MUTATION_REV  the commit to test (default HEAD: commit the tests you want counted)
 #   MUTATION_JOBS parallel mutants (default: the number of cores)
+#   MUTATION_SAMPLE test only this many of each group's mutants, drawn at random (seeded)
 #
 # mutmut mutates a copy of the code in its own mutants-GROUP/ folder, so it runs in a git
 # worktree of MUTATION_REV, never in this checkout. Each group mutates only its modules and
@@ -56,10 +57,26 @@ tests_of() {  # GROUP -> the fast tests that are about it (not the crawl's, the 
       --deselect tests/gait/test_gait_geometry.py::test_joint_space_planner_goes_around_a_wall" ;;
     kinematics) echo "tests/robot/test_kinematics.py tests/robot/test_ik_batch.py tests/property" ;;
     pickles) echo "tests/maps/test_map_pickles.py tests/property" ;;
-    search) echo "tests/planning/body tests/property" ;;
-    body) echo "tests/planning/body tests/property" ;;
+    # (RRT* given 1 s to go round a box fails now and then on a busy machine)
+    search | body) echo "tests/planning/body tests/property
+      --deselect tests/planning/body/test_ompl.py::test_obstacle_world_goes_around[RRTstar]" ;;
     steps) echo "tests/planning/steps tests/property" ;;
   esac
+}
+
+sample_mutants() {  # MUTANTS_DIR N GLOB... -> N of the mutants' names, drawn with seed 19
+  python3 - "$@" <<'PICK'
+import fnmatch, pathlib, random, re, sys
+root, n, globs = pathlib.Path(sys.argv[1]), int(sys.argv[2]), sys.argv[3:]
+names = []
+for path in sorted(root.joinpath("quadnav").rglob("*.py")):
+    rel = str(path.relative_to(root))
+    if any(fnmatch.fnmatch(rel, g) for g in globs):
+        module = rel[: -len(".py")].replace("/", ".")
+        for m in re.finditer(r"^\s*def (x\S+?__mutmut_\d+)\(", path.read_text(), re.M):
+            names.append(f"{module}.{m.group(1)}")
+print("\n".join(sorted(random.Random(19).sample(sorted(names), min(n, len(names))))))
+PICK
 }
 
 for group in "${groups[@]}"; do
@@ -81,10 +98,17 @@ for group in "${groups[@]}"; do
   } >setup.cfg
   echo "== $group: $mods"
   start=$(date +%s)
+  names=()
+  if [ -n "${MUTATION_SAMPLE:-}" ]; then
+    # a seeded random sample of the group's mutants (for the big modules; the score is then
+    # an estimate): generate them all (a filter that matches none stops right after), pick
+    nice -n 15 mutmut run "no-such-mutant" >"mutmut-$group.log" 2>&1 || true
+    mapfile -t names < <(sample_mutants "mutants-$group" "$MUTATION_SAMPLE" $mods)
+  fi
   # mutmut exits non-zero when mutants survive; the summary below is what counts
-  nice -n 15 mutmut run --max-children "$jobs" >"mutmut-$group.log" 2>&1 || true
+  nice -n 15 mutmut run --max-children "$jobs" "${names[@]}" >>"mutmut-$group.log" 2>&1 || true
   tail -n 3 "mutmut-$group.log"
-  mutmut results --all true >"results-$group.txt" 2>&1 || true
+  mutmut results --all true 2>&1 | grep -v ": not checked$" >"results-$group.txt" || true
   # per file: killed (with timeouts) and not killed (survived, or no test calls it)
   python3 - "$group" "$(($(date +%s) - start))" <<'EOF'
 import collections, re, sys

@@ -160,3 +160,64 @@ def test_the_step_planners_plane_offsets_are_the_gaits(feet, landings, max_tilt)
     got = plane_offsets_moved(feet, landings, max_tilt)
     expected = np.array([plane_offsets(pts, max_tilt) for pts in five])
     np.testing.assert_allclose(got, expected, atol=1e-7)
+
+
+@pytest.mark.parametrize("offset", [0.0, 0.1, 0.16])
+def test_a_foot_off_its_nominal_height_shrinks_its_circle_on_the_ellipse(offset):
+    """The same stance as above with a vertical range of 0.2 m and every foot ``offset``
+    above nominal: each circle's radius is 0.2 sqrt(1 - (offset / 0.2)^2), so the half
+    disc's centroid moves in to 4 r / (3 pi). Either argument alone changes nothing."""
+    before = np.column_stack([BASE, np.zeros(4)])
+    edge = BASE[3] - BASE[1]
+    inward = np.array([edge[1], -edge[0]]) / np.linalg.norm(edge)
+    radii = np.full(4, 0.2)
+    target = torso_target(
+        before, before, 3, 0.0, BASE, radii, vertical_offset=np.full(5, offset), vertical_range=0.2
+    )
+    r = 0.2 * math.sqrt(1 - (offset / 0.2) ** 2)
+    np.testing.assert_allclose(target.xy, 4 * r / (3 * math.pi) * inward, atol=2e-3)
+    assert target.region.area == pytest.approx(math.pi * r * r / 2, rel=0.02)
+    flat = torso_target(before, before, 3, 0.0, BASE, radii)
+    for only in ({"vertical_offset": np.full(5, offset)}, {"vertical_range": 0.2}):
+        alone = torso_target(before, before, 3, 0.0, BASE, radii, **only)
+        np.testing.assert_array_equal(alone.xy, flat.xy)
+
+
+def test_the_fallbacks_in_order():
+    """Circles too small to meet: the target is the centroid of the (shrunk) triangle ∩ the
+    three stance feet's circles, else of the shrunk triangle, else of the triangle; three
+    feet on a line: their mean. Each says it fell back, with an empty region."""
+    before = np.column_stack([BASE, np.zeros(4)])
+    after = before.copy()
+    after[2, :2] += [5.0, 0.0]  # the landing's circle far from the others
+    tri = polygon_of(BASE[[0, 1, 3]])
+    stance_circles = torso_target(before, after, 3, 0.0, BASE, np.full(4, 0.2), margin=0.05)
+    assert stance_circles.empty and stance_circles.region.is_empty
+    assert stance_circles.triangle.equals(tri)
+    # feet at the base state: the three stance circles meet round the centre, inside
+    assert np.linalg.norm(stance_circles.xy) < 0.2
+    tiny = torso_target(before, after, 3, 0.0, BASE, np.full(4, 1e-4), margin=0.05)
+    np.testing.assert_allclose(tiny.xy, tri.buffer(-0.05).centroid.coords[0], atol=1e-9)
+    assert tiny.empty
+    np.testing.assert_allclose(
+        torso_target(before, after, 3, 0.0, BASE, np.full(4, 1e-4), margin=5.0).xy,
+        tri.centroid.coords[0],
+        atol=1e-9,
+    )
+    line = np.array([[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [9.0, 9.0, 0.0], [2.0, 0.0, 0.0]])
+    flat = torso_target(line, line, 3, 0.0, BASE, np.full(4, 0.3))
+    assert flat.empty and flat.triangle.is_empty and flat.xy.tolist() == [1.0, 0.0]
+    assert stability_margins(np.zeros((3, 2)), flat.triangle).tolist() == [-np.inf] * 3
+
+
+def test_fit_torso_recovers_a_pose_from_an_off_centre_base_state():
+    """A base state whose centre is not the torso's: the fit moves the torso, not the
+    centre, to where the feet say (x, y, yaw)."""
+    from quadnav.gait.support_region import fit_torso_xy_yaw, rot2
+
+    base = BASE + [0.1, -0.05]
+    xy, yaw = np.array([1.5, -0.7]), 0.4
+    feet = base @ rot2(yaw).T + xy
+    got_xy, got_yaw = fit_torso_xy_yaw(feet, base)
+    np.testing.assert_allclose(got_xy, xy, atol=1e-12)
+    assert got_yaw == pytest.approx(yaw, abs=1e-12)
