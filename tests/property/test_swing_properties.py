@@ -84,14 +84,20 @@ def test_the_lifted_arc_goes_up_across_and_down(start, end, lift, tau, min_fract
 
 @pytest.mark.parametrize("min_fraction", [0.15, 0.3])
 def test_each_phase_gets_its_share_of_the_time(min_fraction):
-    """A 0.4 m step on the flat with a 0.1 m lift: lengths 0.1, 0.4, 0.1, so shares 1/6,
-    2/3, 1/6 of the time, each raised to ``min_fraction`` and renormalised."""
-    share = np.maximum(np.array([0.1, 0.4, 0.1]) / 0.6, min_fraction)
+    """A 0.4 m step down 0.1 m with a 0.1 m lift (from (1, 2, 0.3)): lengths 0.1, 0.4, 0.2,
+    so shares 1/7, 4/7, 2/7 of the time, each raised to ``min_fraction`` and renormalised."""
+    share = np.maximum(np.array([0.1, 0.4, 0.2]) / 0.7, min_fraction)
     share /= share.sum()
-    tau = np.linspace(0, 1, 6001)
-    _, phase = lifted_arc(np.zeros(3), np.array([0.4, 0.0, 0.0]), 0.1, tau, min_fraction)
+    tau = np.linspace(0, 1, 7001)
+    start, end = np.array([1.0, 2.0, 0.3]), np.array([1.4, 2.0, 0.2])
+    _, phase = lifted_arc(start, end, 0.1, tau, min_fraction)
     fractions = [np.mean(phase == p) for p in (LIFT, ACROSS, LOWER)]
     np.testing.assert_allclose(fractions, share, atol=1e-3)
+    if min_fraction == 0.15:  # the default
+        np.testing.assert_array_equal(lifted_arc(start, end, 0.1, tau)[1], phase)
+    # times outside [0, 1] are held at the end points
+    points, _ = lifted_arc(start, end, 0.1, np.array([-0.5, 1.5]), min_fraction)
+    np.testing.assert_allclose(points, [start, end], atol=1e-12)
     # a step straight up 0.2 m: lengths 0.3, 0, 0.1; no crossing to speak of, and yet
     # min_fraction of the time before renormalising, as the descent (1/4 < 0.3) may get
     share = np.maximum(np.array([0.75, 0.0, 0.25]), min_fraction)
