@@ -136,6 +136,10 @@ STABILITY_POINTS = ("support_centroid", "torso")
 # the search has stalled when it got no further than PROGRESS_M along the body path in the
 # last STALL_EXPANSIONS expansions (a step moves the torso ~dL / 4: 4 cm for robosimian)
 STALL_EXPANSIONS = 32
+# expansions between reads of the CPU clock: on a loaded machine (a sweep's jobs on every
+# core) a read took 1-5 ms here, as long as the expansion itself; 16 expansions overrun a
+# 5 s budget by a few ms
+CLOCK_EVERY = 16
 PROGRESS_M = 0.01
 HEURISTICS = ("path", "report")
 
@@ -279,7 +283,7 @@ class AStarStepPlanner(StepPlanner):
         # the budget is CPU time: a sweep's jobs share the cores, and a wall-clock budget
         # made the same search succeed or fail with the machine's load. The search runs on
         # this thread, so the clock is the thread's (time.process_time sums every thread of
-        # the process: pybullet's, BLAS's, embree's)
+        # the process: pybullet's, BLAS's, embree's), read every CLOCK_EVERY expansions
         cpu0 = time.thread_time()
         c = self.cfg
         scatter = maps.scatter
@@ -388,7 +392,7 @@ class AStarStepPlanner(StepPlanner):
                         "without reaching the goal",
                         expansions,
                     )
-                if time.thread_time() - cpu0 > c.max_time_s:
+                if expansions % CLOCK_EVERY == 0 and time.thread_time() - cpu0 > c.max_time_s:
                     raise fail(
                         f"step search spent max_time_s={c.max_time_s} s of CPU time "
                         "without reaching the goal",
