@@ -35,7 +35,13 @@ from quadnav.planning.steps.limb_clearance import LimbClearance
 from quadnav.planning.steps.path_track import PathTrack
 from quadnav.planning.steps.stability import centroid_margin_moved, stance_margin
 from quadnav.planning.steps.torso_estimate import base_offset
-from quadnav.planning.steps.validity import move_is_valid, plane_offsets_moved, torso_can_shift
+from quadnav.planning.steps.validity import (
+    _STAY,
+    move_is_valid,
+    plane_offsets_moved,
+    torso_can_shift,
+    triangle_grid,
+)
 from quadnav.robot.spec import Reach, RobotSpec
 
 # why a candidate foothold was turned down: beyond max_height_diff_m of the terrain under the
@@ -132,11 +138,26 @@ class StepModel:
             if c.successor_radius is not None
             else [float(r) for r in reach.foot_radius]
         )
+        self._samples: dict[tuple[int, int, int], tuple[np.ndarray, np.ndarray]] = {}
         self.clearance = (
             LimbClearance(maps.height, reach.underside, c.limb_clearance_m)
             if c.limb_clearance_m is not None and reach.underside is not None
             else None
         )
+
+    def _triangle_samples(self, feet_idx: np.ndarray, moving: np.ndarray):
+        """``validity.triangle_grid`` of each state's staying triangle, kept per triple of
+        footholds: successive states share most of their feet, so most triples recur."""
+        cache = self._samples
+        stay = np.sort(feet_idx[np.arange(len(feet_idx))[:, None], _STAY[moving]], axis=1)
+        keys = [tuple(t) for t in stay.tolist()]
+        todo = [k for k in dict.fromkeys(keys) if k not in cache]
+        if todo:
+            grid, usable = triangle_grid(self.xy[np.array(todo)], self.shift_margin)
+            for k, g, u in zip(todo, grid, usable, strict=True):
+                cache[k] = (g, u)
+        got = [cache[k] for k in keys]
+        return np.stack([g for g, _ in got]), np.stack([u for _, u in got])
 
     # ---- one state -------------------------------------------------------------------------
     def torso(self, key: tuple[int, ...]) -> Torso:
@@ -265,6 +286,7 @@ class StepModel:
                 c.shift_max_tilt_rad,
                 offsets if three_d else None,
                 row,
+                self._triangle_samples(feet_idx, legs - 1),
             )
             if math.isinf(c.w_shift):
                 rejected["torso_shift"] += len(cand) - int(ok.sum())

@@ -153,6 +153,15 @@ _STAY = np.array([[1, 2, 3], [0, 2, 3], [0, 1, 3], [0, 1, 2]])
 _CIRCLES = np.array([[0, 1, 2, 3, i] for i in range(4)])
 
 
+def triangle_grid(tri_xy: np.ndarray, margin: float) -> tuple[np.ndarray, np.ndarray]:
+    """The barycentric grid over triangles ``(b, 3, 2)``: points ``(b, g, 2)`` and whether
+    each lies at least ``margin`` inside its triangle ``(b, g)`` (none of a degenerate one).
+    The grid is symmetric in the three corners: their order does not matter."""
+    tri = np.asarray(tri_xy, dtype=np.float64)[..., :2]
+    grid = np.einsum("gk,bkd->bgd", _GRID, tri)
+    return grid, triangle_margin(grid, tri[:, None]) >= margin
+
+
 def torso_can_shift(
     feet_xy: np.ndarray,
     leg: int | np.ndarray,
@@ -166,6 +175,7 @@ def torso_can_shift(
     max_tilt: float = 0.0,
     offsets: np.ndarray | None = None,
     row: np.ndarray | None = None,
+    samples: tuple[np.ndarray, np.ndarray] | None = None,
 ) -> np.ndarray:
     """``(n,)``: whether the crawl gait can place the torso for limb ``leg`` moving from
     ``feet_xy`` to each ``cand_xy`` ``(n, 2|3)``: some point at least ``margin``
@@ -188,7 +198,8 @@ def torso_can_shift(
     at nominal height on flat ground otherwise says yes to a foot 0.25 m below the others.
 
     ``offsets`` ``(n, 5)``: ``plane_offsets_moved(feet_xy, cand_xy, max_tilt)`` when the
-    caller has it already.
+    caller has it already; ``samples``: ``triangle_grid`` of the stances' staying
+    triangles, likewise (the step search keeps them per triple of footholds).
 
     Tested on a grid of points of the triangle, so a region smaller than the grid's spacing
     (1/12 of the triangle) can be missed: the rule errs towards rejecting."""
@@ -198,10 +209,11 @@ def torso_can_shift(
     if fb.ndim == 2:  # one stance
         fb, row = fb[None], np.zeros(n, dtype=np.int64)
     lb = np.broadcast_to(np.asarray(leg, dtype=np.int64) - 1, fb.shape[:1])
-    # each stance's staying triangle and its grid points at least `margin` inside it
-    tri = np.take_along_axis(fb[..., :2], _STAY[lb][..., None], axis=1)  # (b, 3, 2)
-    grid = np.einsum("gk,bkd->bgd", _GRID, tri)  # (b, g, 2)
-    usable = triangle_margin(grid, tri[:, None]) >= margin  # (b, g)
+    if samples is None:
+        samples = triangle_grid(
+            np.take_along_axis(fb[..., :2], _STAY[lb][..., None], axis=1), margin
+        )
+    grid, usable = samples
     f, li, pts, inside = fb[row], lb[row], grid[row], usable[row]
     base = np.asarray(base_state, dtype=np.float64)
     limbs = _CIRCLES[li]  # (n, 5)
