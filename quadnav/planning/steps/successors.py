@@ -36,7 +36,7 @@ from quadnav.planning.steps.path_track import PathTrack
 from quadnav.planning.steps.stability import centroid_margin_moved, stance_margin
 from quadnav.planning.steps.torso_estimate import base_offset
 from quadnav.planning.steps.validity import (
-    _STAY,
+    STAYING,
     move_is_valid,
     plane_offsets_moved,
     torso_can_shift,
@@ -149,7 +149,7 @@ class StepModel:
         """``validity.triangle_grid`` of each state's staying triangle, kept per triple of
         footholds: successive states share most of their feet, so most triples recur."""
         cache = self._samples
-        stay = np.sort(feet_idx[np.arange(len(feet_idx))[:, None], _STAY[moving]], axis=1)
+        stay = np.sort(feet_idx[np.arange(len(feet_idx))[:, None], STAYING[moving]], axis=1)
         keys = [tuple(t) for t in stay.tolist()]
         todo = [k for k in dict.fromkeys(keys) if k not in cache]
         if todo:

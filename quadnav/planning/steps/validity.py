@@ -149,7 +149,7 @@ def plane_offsets_moved(feet_xyz: np.ndarray, cand_xyz: np.ndarray, max_tilt: fl
 
 # the three limbs (index) that stay when limb index i moves, and the five range circles'
 # limbs: the four feet now and the landing
-_STAY = np.array([[1, 2, 3], [0, 2, 3], [0, 1, 3], [0, 1, 2]])
+STAYING = np.array([[1, 2, 3], [0, 2, 3], [0, 1, 3], [0, 1, 2]])
 _CIRCLES = np.array([[0, 1, 2, 3, i] for i in range(4)])
 
 
@@ -211,7 +211,7 @@ def torso_can_shift(
     lb = np.broadcast_to(np.asarray(leg, dtype=np.int64) - 1, fb.shape[:1])
     if samples is None:
         samples = triangle_grid(
-            np.take_along_axis(fb[..., :2], _STAY[lb][..., None], axis=1), margin
+            np.take_along_axis(fb[..., :2], STAYING[lb][..., None], axis=1), margin
         )
     grid, usable = samples
     f, li, pts, inside = fb[row], lb[row], grid[row], usable[row]
