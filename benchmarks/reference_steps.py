@@ -91,6 +91,13 @@ def _triangle_margin(p, tri) -> float:
 class PlainStepModel(StepModel):
     """``StepModel.expand``, one state and one candidate at a time."""
 
+    def __init__(self, *args, **kwargs) -> None:
+        super().__init__(*args, **kwargs)
+        # plain lists: scalar reads of them are what a plain implementation pays
+        self._xyz_l = self.xyz.tolist()
+        v = self.vrange
+        self._profile = (v.dz.tolist(), v.ratio.tolist()) if isinstance(v, VerticalReach) else None
+
     def _ratio(self, dz: float) -> float:
         v = self.vrange
         if isinstance(v, VerticalReach):
@@ -104,11 +111,8 @@ class PlainStepModel(StepModel):
         return math.sqrt(max(0.0, 1.0 - u * u))
 
     def expand(self, keys, torsos, rejected) -> Successors:
-        if isinstance(self.vrange, VerticalReach) and not hasattr(self, "_profile"):
-            self._profile = (self.vrange.dz.tolist(), self.vrange.ratio.tolist())
         c, track = self.c, self.track
-        xyz = self.xyz.tolist() if not hasattr(self, "_xyz_l") else self._xyz_l
-        self._xyz_l = xyz
+        xyz = self._xyz_l
         cost, pair, base = self.cost, self.pair.tolist(), self.base_l
         base_c, radius_r = self.base_c_l, self.range_r.tolist()
         parents, landings, costs, hs, progress = [], [], [], [], []

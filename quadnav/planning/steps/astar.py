@@ -91,7 +91,7 @@ from quadnav.planning.steps.base import FootstepPlan, StepPlanner
 from quadnav.planning.steps.heuristic import StepHeuristic
 from quadnav.planning.steps.path_track import PathTrack
 from quadnav.planning.steps.stability import stance_margin
-from quadnav.planning.steps.successors import REJECTIONS, StepModel
+from quadnav.planning.steps.successors import REJECTIONS, StepModel, successor_radius
 from quadnav.planning.steps.torso_estimate import base_state_feet
 from quadnav.robot.spec import Reach, RobotSpec
 from quadnav.world.world import Pose2
@@ -326,11 +326,7 @@ class AStarStepPlanner(StepPlanner):
             else float(robot.stability_target)
         )
         base = robot.base_state
-        radius = (
-            [float(c.successor_radius)] * 4
-            if c.successor_radius is not None
-            else [float(r) for r in reach.foot_radius]
-        )
+        radius = successor_radius(c, reach)
         heuristic = StepHeuristic(c, scatter, track, base, radius, dl, goal)
         model = self.model(c, maps, track, robot, reach, heuristic, dl, target_m, order)
 

@@ -133,11 +133,7 @@ class StepModel:
             if c.shift_3d
             else None
         )
-        self.radius = np.array(
-            [float(c.successor_radius)] * 4
-            if c.successor_radius is not None
-            else [float(r) for r in reach.foot_radius]
-        )
+        self.radius = np.array(successor_radius(c, reach))
         self._samples: dict[tuple[int, int, int], tuple[np.ndarray, np.ndarray]] = {}
         self.clearance = (
             LimbClearance(maps.height, reach.underside, c.limb_clearance_m)
@@ -337,6 +333,13 @@ class StepModel:
         parent_near = np.column_stack([s_t, t_xy, tangent])[row]  # (n, 5): s, x, y, ux, uy
         h = self.heuristic(ntx, nty, nyaw, tuple(parent_near.T))
         return Successors(row, cand, step_cost, h, s_t)
+
+
+def successor_radius(c, reach: Reach) -> list[float]:
+    """Each limb's successor radius: ``c.successor_radius``, or the limb's reach."""
+    if c.successor_radius is not None:
+        return [float(c.successor_radius)] * 4
+    return [float(r) for r in reach.foot_radius]
 
 
 def _height_at(height, x: float, y: float) -> float:
