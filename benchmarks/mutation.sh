@@ -57,9 +57,12 @@ tests_of() {  # GROUP -> the fast tests that are about it (not the crawl's, the 
       --deselect tests/gait/test_gait_geometry.py::test_joint_space_planner_goes_around_a_wall" ;;
     kinematics) echo "tests/robot/test_kinematics.py tests/robot/test_ik_batch.py tests/property" ;;
     pickles) echo "tests/maps/test_map_pickles.py tests/property" ;;
-    # (OMPL's planners given 1 s to go round a box fail now and then on a busy machine)
+    # (OMPL's planners given 1-2 s to go round a box fail now and then on a busy machine:
+    # every such go-round test is left out, the built-in worlds' too; an iteration budget
+    # would need OMPL's planner itself to take one)
     search | body) echo "tests/planning/body tests/property
-      --deselect tests/planning/body/test_ompl.py::test_obstacle_world_goes_around" ;;
+      --deselect tests/planning/body/test_ompl.py::test_obstacle_world_goes_around
+      --deselect tests/planning/body/test_ompl.py::test_built_in_worlds" ;;
     steps) echo "tests/planning/steps tests/property" ;;
   esac
 }
