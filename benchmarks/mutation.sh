@@ -53,9 +53,11 @@ tests_of() {  # GROUP -> the fast tests that are about it (not the crawl's, the 
     maps) echo "tests/maps tests/property" ;;
     # (not the OMPL tests of gait/cspace.py: time-limited, they fail now and then on a busy
     # machine, and mutmut then stops at its clean run)
-    gait) echo "tests/gait/test_gait_geometry.py tests/property
+    gait) echo "tests/gait/test_gait_geometry.py tests/gait/test_support_region_known_answers.py
+      tests/property
       --deselect tests/gait/test_gait_geometry.py::test_joint_space_planner_goes_around_a_wall" ;;
-    kinematics) echo "tests/robot/test_kinematics.py tests/robot/test_ik_batch.py tests/property" ;;
+    kinematics) echo "tests/robot/test_kinematics.py tests/robot/test_ik_batch.py
+      tests/robot/test_kinematics_known_answers.py tests/property" ;;
     pickles) echo "tests/maps/test_map_pickles.py tests/property" ;;
     # (OMPL's planners given 1-2 s to go round a box fail now and then on a busy machine:
     # every such go-round test is left out, the built-in worlds' too; an iteration budget
