@@ -332,3 +332,29 @@ def test_one_iteration_with_orientations_weights_the_rotation_rows(models):
     q1, _, _, it = _solve(m, targets, q0, settings, rotations)
     assert it == 1
     np.testing.assert_allclose(q1, _expected_step(m, q0, targets, rotations, settings), atol=1e-7)
+
+
+def test_chains_need_a_foot_link_per_limb(models):
+    m = models("a1")
+    with pytest.raises(ValueError, match="zip"):
+        LimbChains(m.urdf, [limb.joints for limb in m.spec.limbs], list(m.spec.foot_links)[:3])
+
+
+def test_a_limb_is_done_when_both_errors_are_under_their_tolerances(models):
+    """Every foot at its target; limb 1's orientation 0.02 rad off (over the 1e-3 rad
+    angle_tolerance: it takes a step), limb 2's 5e-4 rad off (under it: it stays)."""
+    m = models("robosimian")
+    q0 = np.clip(m.nominal_q().reshape(4, -1) + 0.05, *_limits(m))
+    foot = m.chains.feet(m.chains.frames(q0))
+    turn = Rotation.from_rotvec([[0.0, 0.02, 0.0], [5e-4, 0.0, 0.0], [0, 0, 0], [0, 0, 0]])
+    rotations = turn.as_matrix() @ foot[:, :3, :3]
+    settings = dataclasses.replace(m.settings, max_iterations=1)
+    assert settings.angle_tolerance == 1e-3
+    q1, _, rerr, it = _solve(m, foot[:, :3, 3], q0, settings, rotations)
+    assert it == 1
+    assert np.abs(q1[0] - q0[0]).max() > 1e-3  # stepped
+    np.testing.assert_array_equal(q1[1:], q0[1:])  # done: not moved
+    np.testing.assert_allclose(
+        q1, _expected_step(m, q0, foot[:, :3, 3], rotations, settings), atol=1e-7
+    )
+    assert rerr[0] < 1e-3 and rerr[1] == pytest.approx(math.sin(5e-4), rel=1e-6)
