@@ -576,7 +576,7 @@ class Traversability:
             v = self._bilinear_one(px, py)
             if not v <= self.cost_threshold:  # NaN, outside or too costly
                 if counts is not None:
-                    counts[self._foot_reason(x, y, c, s)] += 1
+                    self._count(counts, self._foot_reason(x, y, c, s), x, y, c, s)
                 return math.inf
             total += v
             zs.append(self._height_one(px, py))
@@ -585,11 +585,11 @@ class Traversability:
         z_sum = zs[0] + zs[1] + zs[2] + zs[3]
         if z_sum != z_sum:  # a foot over unknown height (max and min below would skip a NaN)
             if counts is not None:
-                counts[self._height_reason(self._base_list, x, y, c, s)] += 1
+                self._count(counts, self._height_reason(self._base_list, x, y, c, s), x, y, c, s)
             return math.inf
         if self.max_spread is not None and not max(zs) - min(zs) <= self.max_spread:
             if counts is not None:
-                counts["height_spread"] += 1
+                self._count(counts, "height_spread", x, y, c, s)
             return math.inf
         fit = self._fit
         gx = sum(w * z for w, z in zip(fit[1], zs, strict=True))
@@ -602,7 +602,7 @@ class Traversability:
             need = 0.5 * (max(dz) - min(dz))
             if not need <= self.max_offset:  # NaN compares False
                 if counts is not None:
-                    counts["reach"] += 1
+                    self._count(counts, "reach", x, y, c, s)
                 return math.inf
             total += (self.w_rough / self.max_offset) * need
         total += self.w_side * gy * gy
@@ -611,13 +611,24 @@ class Traversability:
                 z = self._height_one(x + c * bx - s * by, y + s * bx + c * by)
                 plane = sum(wi * zi for wi, zi in zip(w, zs, strict=True))
                 if not z - plane <= self.clearance:
-                    if counts is not None:  # (a torso point over unknown height: unknown)
-                        why = "body_clearance"
-                        if z != z:
-                            why = self._height_reason(self._body_list, x, y, c, s)
-                        counts[why] += 1
+                    if counts is not None:  # (a torso point off or over unknown height first)
+                        self._count(counts, "body_clearance", x, y, c, s)
                     return math.inf
         return total
+
+    def _count(self, counts: dict, why: str, x: float, y: float, c: float, s: float) -> None:
+        """Add one to ``counts[why]``, or to ``region``/``unknown`` when body clearance is on
+        and a torso point of the state is off or over unknown height: ``reasons`` ranks
+        those first, and ``cost_one`` refuses a foot before it looks at the torso points."""
+        if self.clearance is not None and why not in ("region", "unknown"):
+            for bx, by in self._body_list:
+                z = self._height_one(x + c * bx - s * by, y + s * bx + c * by)
+                if z != z:
+                    why = self._height_reason(self._body_list, x, y, c, s)
+                    break
+        elif self.clearance is not None and why == "unknown":
+            why = self._height_reason(self._body_list, x, y, c, s)  # a torso point off: region
+        counts[why] += 1
 
     def _foot_reason(self, x: float, y: float, c: float, s: float) -> str:
         """Why ``cost_one`` refused a foot of the state: ``region`` when a foot is off the
