@@ -52,8 +52,9 @@ def _valid(f, pair) -> bool:
     return True
 
 
-def _plane_offsets(pts, max_tilt) -> list[float]:
-    """Heights of five (x, y, z) points above their least-squares plane, tilt clipped."""
+def _plane_offsets(pts, max_tilt) -> tuple[list[float], tuple[float, float]]:
+    """Heights of five (x, y, z) points above their least-squares plane, tilt clipped, and
+    that plane's gradient."""
     n = len(pts)
     mx = sum(p[0] for p in pts) / n
     my = sum(p[1] for p in pts) / n
@@ -72,7 +73,7 @@ def _plane_offsets(pts, max_tilt) -> list[float]:
     if g > math.tan(max_tilt):
         k = math.tan(max_tilt) / g
         gx, gy = gx * k, gy * k
-    return [c - gx * a - gy * b for a, b, c in d]
+    return [c - gx * a - gy * b for a, b, c in d], (gx, gy)
 
 
 def _triangle_margin(p, tri) -> float:
@@ -149,14 +150,20 @@ class PlainStepModel(StepModel):
                 fx, fy = feet[li][0], feet[li][1]
                 sg = _SIGN[li]
                 nyaw = math.atan2(t.vy + sg * (cy - fy), t.vx + sg * (cx - fx))
-                offsets = _plane_offsets([*feet, (cx, cy, cz)], c.shift_max_tilt_rad)
+                offsets, gradient = _plane_offsets([*feet, (cx, cy, cz)], c.shift_max_tilt_rad)
                 yaw = nyaw
                 penalty = 0.0
+                three = flat = None
+                land = (cx, cy, cz)
                 if c.w_shift > 0:
                     ax, ay = base_c[li]
                     ddx, ddy = cx - fx, cy - fy
                     yaw = math.atan2(t.k_sin + ax * ddy - ay * ddx, t.k_cos + ax * ddx + ay * ddy)
-                    if not self._can_shift(feet, li, (cx, cy, cz), yaw, offsets, radius_r):
+                    three_d = self.vrange is not None
+                    three = self._can_shift(feet, li, land, yaw, offsets, radius_r, three_d)
+                    if three is None and self.pose is not None:
+                        flat = self._can_shift(feet, li, land, yaw, offsets, radius_r, False)
+                    if three is None and flat is None:
                         if math.isinf(c.w_shift):
                             rejected["torso_shift"] += 1
                             continue
@@ -165,6 +172,14 @@ class PlainStepModel(StepModel):
                     ok = self.clearance.ok(li, np.array([[cx, cy, cz]]), yaw, offsets[4:5])
                     if not ok[0]:
                         rejected["limb_clearance"] += 1
+                        continue
+                if self.pose is not None and (three is not None or flat is not None):
+                    pose = (feet, li, land, yaw, gradient)
+                    ok = three is not None and self._serves(*pose, three)
+                    if not ok and three is not None:
+                        flat = self._can_shift(feet, li, land, yaw, offsets, radius_r, False)
+                    if not ok and not (flat is not None and self._serves(*pose, flat)):
+                        rejected["torso_pose"] += 1
                         continue
                 wx, wy = cx - dx, cy - dy
                 ex, ey = cs * wx + sn * wy, cs * wy - sn * wx
@@ -203,9 +218,24 @@ class PlainStepModel(StepModel):
             progress,
         )
 
-    def _can_shift(self, feet, li, land, yaw, offsets, radius_r) -> bool:
-        """``validity.torso_can_shift`` for one move: a grid point of the staying triangle,
-        ``support_margin`` inside it, in all five (3-D shrunk) range circles."""
+    def _serves(self, feet, li, land, yaw, gradient, xy) -> bool:
+        """``pose_check.PoseCheck`` of one move, the torso over ``xy``."""
+        slack = self.pose.slack(
+            np.array([feet]),
+            np.array([li]),
+            np.array([land]),
+            np.array([xy]),
+            np.array([yaw]),
+            np.array([gradient]),
+        )[0]
+        return bool(slack >= self.c.pose_slack_m)
+
+    def _can_shift(
+        self, feet, li, land, yaw, offsets, radius_r, three_d
+    ) -> tuple[float, float] | None:
+        """``validity.torso_can_shift`` for one move: the mean of the grid points of the
+        staying triangle, ``support_margin`` inside it, in all five (3-D shrunk) range
+        circles (None when there is none)."""
         tri = [(feet[k][0], feet[k][1]) for k in _STAY[li]]
         co, si = math.cos(yaw), math.sin(yaw)
         circles = []
@@ -213,18 +243,21 @@ class PlainStepModel(StepModel):
             fx, fy = (land[0], land[1]) if j == 4 else (feet[limb][0], feet[limb][1])
             bx, by = self.base_l[limb]
             r = radius_r[limb]
-            if self.vrange is not None:
+            if three_d:
                 r *= self._ratio(offsets[j])
             r = max(r - self.c.shift_reach_margin_m, 0.0)
             circles.append((fx - (co * bx - si * by), fy - (si * bx + co * by), r * r))
+        n = sx = sy = 0.0
         for w0, w1, w2 in _GRID:
             px = w0 * tri[0][0] + w1 * tri[1][0] + w2 * tri[2][0]
             py = w0 * tri[0][1] + w1 * tri[1][1] + w2 * tri[2][1]
             if _triangle_margin((px, py), tri) < self.shift_margin:
                 continue
             if all((px - x) ** 2 + (py - y) ** 2 <= r2 for x, y, r2 in circles):
-                return True
-        return False
+                if self.pose is None:  # the centre is not needed: the first point will do
+                    return (px, py)
+                n, sx, sy = n + 1, sx + px, sy + py
+        return (sx / n, sy / n) if n else None
 
 
 class PlainAStar(AStarStepPlanner):

@@ -53,15 +53,24 @@ from quadnav.gait.torso_rotation import TorsoPose, TorsoRotation
 from quadnav.gait.transitions import CSpaceTransitions, _not_better
 from quadnav.maps.terrain import TerrainMaps
 from quadnav.planning.steps.base import FootstepPlan
+from quadnav.planning.steps.pose_check import SERVE_SLACK, PoseCheck
+from quadnav.planning.steps.validity import plane_fit_moved, torso_can_shift
 from quadnav.robot.reach_model import reach_band
+from quadnav.robot.torso_reach import (
+    BODY_CLEARANCE,
+    BODY_GROUND_RADIUS,
+    FOLD_MARGIN,
+    body_points,
+    upright_rotations,
+)
 from quadnav.validate import integer, one_of
 
 SWING_HEIGHTS = ("apex", "per_distance")
 CSPACE_CHOICES = ("ompl", "none")
 HEIGHT_CHOICES = ("reach", "terrain")
 # robosimian's (0.65 m nominal height) defaults of the nulls, scaled to other robots
-HEIGHT_SPAN, BODY_CLEARANCE, SLACK_TARGET, FOLD_MARGIN = 0.3, 0.05, 0.1, 0.05
-BODY_GROUND_RADIUS = 0.1
+# (BODY_CLEARANCE, FOLD_MARGIN: robot/torso_reach.py, which the step planner reads too)
+HEIGHT_SPAN, SLACK_TARGET = 0.3, 0.1
 # _clear_pose's nudges of a waypoint whose stance touches something, nearest first:
 # (dx, dy, dz) m and (droll, dpitch, dyaw) rad
 _Z, _R = np.zeros(3), np.zeros(3)
@@ -331,6 +340,42 @@ class CrawlGait(CSpaceTransitions, Gait):
         ground = self._ground_max(maps, path, radius)
         return lift_clearance(p0, pf, apex, ground, self.swing_clearance, self.max_step_height)
 
+    def _served_xy(self, check, target, before, pf, leg, heading, base, radii, shrink, tilt):
+        """Where the torso goes for a step: the support region's centre (``target``), unless
+        no torso height serves the step there with ``SERVE_SLACK`` to spare and one serves it
+        better over the centre of the region the flat range circles leave (the step
+        planner's ``PoseCheck`` fallback, the same test: the 3-D circles assume the torso at
+        its nominal height over the plane of the feet, and a torso raised over a terrace's
+        edge serves a foot below it)."""
+        if check is None:
+            return target.xy
+        feet = before
+        grad = plane_fit_moved(feet, pf[None], tilt)[1]
+        li = np.array([leg - 1])
+
+        def slack(xy: np.ndarray) -> float:
+            return float(
+                check.slack(feet[None], li, pf[None], xy[None], np.array([heading]), grad)[0]
+            )
+
+        here = slack(target.xy) if not target.empty else -np.inf
+        if here >= SERVE_SLACK:
+            return target.xy
+        ok, flat = torso_can_shift(
+            feet[:, :2],
+            leg,
+            pf[None, :2],
+            np.array([heading]),
+            base,
+            radii,
+            shrink,
+            0.0,
+            centroid=True,
+        )
+        if ok[0] and slack(flat[0]) > here:
+            return flat[0]
+        return target.xy
+
     @staticmethod
     def _scaled(value: float | None, robosimian: float, spec) -> float:
         """``value``, or robosimian's (at its 0.65 m nominal height) scaled to the robot."""
@@ -372,7 +417,7 @@ class CrawlGait(CSpaceTransitions, Gait):
         band = reach_band(robot)
         pose = self._pose(spec)
         clearance = self._scaled(self.body_clearance, BODY_CLEARANCE, spec)
-        uprights = self._uprights(robot, np.asarray(robot.nominal_q(), dtype=np.float64))
+        uprights = upright_rotations(robot)
         # the range circles' vertical profile: the model's sampled one, unless the config
         # gives the ellipse's range (rotation.vertical_range), or the reach has none
         vertical = getattr(robot.reach, "vertical", None)
@@ -383,6 +428,12 @@ class CrawlGait(CSpaceTransitions, Gait):
         else:
             vrange = float(spec.vertical_range)
         tilt = self.rotation.max_tilt if self.rotation.mode == "optimise" else 0.0
+        torso = getattr(robot.reach, "torso", None)
+        check = (
+            PoseCheck(torso, maps.height, nominal_h, apex, tilt)
+            if torso is not None and self.torso_height == "reach"
+            else None
+        )
 
         def rotations(points: np.ndarray, limbs: np.ndarray, yaw: float) -> np.ndarray:
             quats = [
@@ -391,7 +442,7 @@ class CrawlGait(CSpaceTransitions, Gait):
             ]
             return Rotation.from_quat(np.asarray(quats)).as_matrix()
 
-        body = _body_points(robot)
+        body = body_points(robot)
 
         def under(xy: np.ndarray, yaw: float) -> np.ndarray:
             """The terrain near each body point (the torso over ``xy`` at ``yaw``) + clearance."""
@@ -437,6 +488,7 @@ class CrawlGait(CSpaceTransitions, Gait):
                 vertical_offset=plane_offsets(serve5, tilt),
                 vertical_range=vrange,
             )
+            xy = self._served_xy(check, target, before, pf, leg, heading, base, radii, shrink, tilt)
             top = max(p0[2], pf[2]) + self._lift(maps, p0, pf, apex, spec.foot_radius)
             corners = np.array([[*p0[:2], top], [*((p0[:2] + pf[:2]) / 2), top], [*pf[:2], top]])
             serve = np.vstack([serve5, corners])
@@ -445,8 +497,8 @@ class CrawlGait(CSpaceTransitions, Gait):
             rots[5] = rots[leg - 1]  # above the lift-off the foot is still turned as it was
             previous = np.concatenate([[z], rpy])
             z, rpy, slack = pose.choose(
-                target.xy,
-                z_guess(target.xy, before),
+                xy,
+                z_guess(xy, before),
                 heading,
                 previous,
                 serve,
@@ -454,10 +506,10 @@ class CrawlGait(CSpaceTransitions, Gait):
                 limbs,
                 band,
                 body,
-                under(target.xy, heading),
+                under(xy, heading),
             )
             yaw = float(rpy[2])
-            out.append(Waypoint(k, leg, np.array([*target.xy, z]), rpy, target, slack))
+            out.append(Waypoint(k, leg, np.array([*xy, z]), rpy, target, slack))
         if self.settle:
             last = plan.stances[-1] if plan.n_steps else feet
             xy, heading = fit_torso_xy_yaw(last[:, :2], base)
@@ -502,7 +554,7 @@ class CrawlGait(CSpaceTransitions, Gait):
         spec = robot.spec
         apex = self.step_height if self.step_height is not None else float(spec.step_height)
         q_nominal = np.asarray(robot.nominal_q(), dtype=np.float64)
-        uprights = self._uprights(robot, q_nominal)
+        uprights = upright_rotations(robot)
         flags: list[str] = []
         track = Track()
         cspace_log: list[str] = []
@@ -523,6 +575,7 @@ class CrawlGait(CSpaceTransitions, Gait):
             flags.append(f"start: no IK solution for the initial stance ({first.residual:.3f} m)")
 
         replans, banned = 0, set()
+        failures: dict[int, int] = {}  # step -> how often it was not clean
         history: list[_Undo] = []  # how to undo each step walked, the last one last
         # a hand-made plan has no foothold indices to re-plan from (a planner's always has)
         indexed = bool(np.all(plan.indices >= 0))
@@ -540,6 +593,7 @@ class CrawlGait(CSpaceTransitions, Gait):
                 point = self._clear_pose(point, before, after, quats, robot, collision, state)
             shift = self._shift(state["torso"], point.centre, point.rpy, before, quats, k, maps)
             self._execute(shift, robot, collision, spec, state, track, cspace_log)
+            shift_clean = track.clean_since(undo.mark)
             if not leg:  # the final settle
                 i += 1
                 continue
@@ -557,9 +611,14 @@ class CrawlGait(CSpaceTransitions, Gait):
                 and not track.clean_since(undo.mark)
             ):
                 # re-plan from this step's stance; when there is no plan from there (a foot
-                # an earlier step put down is the trouble), from the step before, and so on
+                # an earlier step put down is the trouble), from the step before, and so on.
+                # A shift that was not clean (all four feet down) is the stance's fault, not
+                # this step's landing: start a step back. And each time the same step fails
+                # again (the new plans keep the stance that fails it), one step further back
+                failures[k] = failures.get(k, 0) + 1
+                first = min((0 if shift_clean else 1) + failures[k] - 1, len(history) - 1)
                 replanned = False
-                for back in range(min(MAX_BACKTRACK, len(history))):
+                for back in range(first, min(first + MAX_BACKTRACK, len(history))):
                     if replans >= self.max_replans:
                         break
                     replans += 1
@@ -629,12 +688,6 @@ class CrawlGait(CSpaceTransitions, Gait):
             if clear(centre, rpy):
                 return dataclasses.replace(point, centre=centre, rpy=rpy)
         return point
-
-    def _uprights(self, robot, q_nominal: np.ndarray) -> np.ndarray:
-        """Each foot's rotation relative to the torso on flat ground (the report's U, per robot)."""
-        torso = np.asarray(robot.nominal_torso(0.0, 0.0, 0.0), dtype=np.float64)
-        quats = np.asarray(robot.foot_orientations(torso, q_nominal), dtype=np.float64)
-        return Rotation.from_quat(quats).as_matrix()
 
     # ---- segments -----------------------------------------------------------------------------
     def _shift(self, start, centre, rpy, feet, quats, step, maps) -> Segment:
@@ -837,45 +890,6 @@ class CrawlGait(CSpaceTransitions, Gait):
                 "torso_height": self.torso_height,
             },
         )
-
-
-def _body_points(robot) -> np.ndarray:
-    """``(p, 3)`` points on the collision shapes of the torso and the links fixed to the first
-    joint of each limb (the shoulders), torso frame, nominal posture: what must not sink onto
-    the terrain. Boxes give their corners, cylinders their rims, spheres their six poles."""
-    torso = np.array([0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0])
-    poses = robot.link_matrices(torso, robot.nominal_q())
-    angles = np.linspace(0.0, 2 * np.pi, 8, endpoint=False)
-    out = []
-    for pose, shapes, k in zip(poses, robot.link_shapes(), robot._link_k, strict=True):
-        if k > 1:
-            continue
-        for shape in shapes:
-            if shape.kind == "box":
-                half = np.asarray(shape.size) / 2.0
-                local = np.array(np.meshgrid(*[[-h, h] for h in half])).reshape(3, -1).T
-            elif shape.kind == "cylinder":
-                r, length = shape.size
-                rim = np.column_stack([r * np.cos(angles), r * np.sin(angles)])
-                local = np.vstack(
-                    [np.column_stack([rim, np.full(8, z)]) for z in (-length / 2, length / 2)]
-                )
-            elif shape.kind == "sphere":
-                local = shape.size[0] * np.vstack([np.eye(3), -np.eye(3)])
-            else:
-                local = (
-                    np.asarray(shape.mesh.vertices) if shape.mesh is not None else np.zeros((0, 3))
-                )
-            homo = np.column_stack([local, np.ones(len(local))])
-            out.append((pose @ shape.origin @ homo.T).T[:, :3])
-    if not out:
-        return np.zeros((0, 3))
-    pts = np.vstack(out)
-    # a point with another straight below it (within 1 cm) never touches the terrain first
-    # at the tilts allowed: only the undersides are kept (robosimian: 104 -> 52 points)
-    dxy = np.hypot(*(pts[:, None, :2] - pts[None, :, :2]).transpose(2, 0, 1))
-    below = (dxy < 0.01) & (pts[None, :, 2] < pts[:, None, 2] - 1e-6)
-    return pts[~below.any(axis=1)]
 
 
 @dataclass(frozen=True)

@@ -33,6 +33,7 @@ from scipy.spatial.distance import cdist
 from quadnav.robot.limb_underside import limb_underside
 from quadnav.robot.reach_model import VerticalReach
 from quadnav.robot.spec import Reach
+from quadnav.robot.torso_reach import torso_reach
 
 if TYPE_CHECKING:
     from quadnav.robot.model import RobotModel
@@ -82,7 +83,7 @@ def compute_reach(model: RobotModel) -> Reach:
             except OSError as exc:  # a read-only home must not stop a run
                 log.warning("could not cache reach in %s: %s", path, exc)
     # not on disk: a tenth of a second to sample, and new code reads it as it samples it
-    reach = replace(reach, underside=limb_underside(model))
+    reach = replace(reach, underside=limb_underside(model), torso=torso_reach(model))
     _MEMORY[key] = reach
     return reach
 

@@ -16,6 +16,7 @@ import numpy as np
 if TYPE_CHECKING:
     from quadnav.robot.limb_underside import LimbUnderside
     from quadnav.robot.reach_model import VerticalReach
+    from quadnav.robot.torso_reach import TorsoReach
 
 LIMB_NAMES = {1: "front_left", 2: "front_right", 3: "back_right", 4: "back_left"}
 
@@ -119,3 +120,7 @@ class Reach:
     # the range circles' radius against a foot's vertical offset (reach_model.VerticalReach);
     # None: the ellipse of RobotSpec.vertical_range
     vertical: VerticalReach | None = None
+    # the limbs' hip-to-wrist bands, the feet's upright rotations and the body's underside
+    # points (robot/torso_reach.py): what the step planner's torso pose check serves a step
+    # with; None (a hand-made Reach) skips that check
+    torso: TorsoReach | None = None

@@ -126,6 +126,7 @@ class AStarStepPlannerConfig:
     shift_3d: bool = True
     shift_max_tilt_rad: float = 0.35
     limb_clearance_m: float | None = 0.02
+    pose_slack_m: float | None = 0.03  # pose_check.SERVE_SLACK
     max_start_snap_m: float = 0.2
     max_expansions: int = 20000
     max_time_s: float = 5.0
@@ -225,6 +226,8 @@ class AStarStepPlanner(StepPlanner):
         if c.limb_clearance_m is not None:
             v = c.limb_clearance_m
             need("limb_clearance_m", number(v) and v >= 0, "must be >= 0 (metres) or null (off)")
+        if c.pose_slack_m is not None:
+            need("pose_slack_m", number(c.pose_slack_m), "must be a number (metres) or null (off)")
         if c.successor_radius is not None:
             r = c.successor_radius
             need(

@@ -33,12 +33,13 @@ from quadnav.maps.terrain import TerrainMaps
 from quadnav.planning.steps.heuristic import StepHeuristic
 from quadnav.planning.steps.limb_clearance import LimbClearance
 from quadnav.planning.steps.path_track import PathTrack
+from quadnav.planning.steps.pose_check import PoseCheck
 from quadnav.planning.steps.stability import centroid_margin_moved, stance_margin
 from quadnav.planning.steps.torso_estimate import base_offset
 from quadnav.planning.steps.validity import (
     STAYING,
     move_is_valid,
-    plane_offsets_moved,
+    plane_fit_moved,
     torso_can_shift,
     triangle_grid,
 )
@@ -46,8 +47,9 @@ from quadnav.robot.spec import Reach, RobotSpec
 
 # why a candidate foothold was turned down: beyond max_height_diff_m of the terrain under the
 # desired foothold; State-Is-Kinematically-Valid; no torso shift serves it; the limb standing
-# there would touch the terrain; a move the closed loop banned
-REJECTIONS = ("height", "kinematics", "torso_shift", "limb_clearance", "banned")
+# there would touch the terrain; no torso height serves the step (pose_check); a move the
+# closed loop banned
+REJECTIONS = ("height", "kinematics", "torso_shift", "limb_clearance", "torso_pose", "banned")
 # sign with which each foot enters v = (FL - BL) + (FR - BR) (the torso yaw's vector)
 _YAW_SIGN = np.array([1.0, 1.0, -1.0, -1.0])
 
@@ -140,6 +142,19 @@ class StepModel:
             if c.limb_clearance_m is not None and reach.underside is not None
             else None
         )
+        # the gait's own question of a kept step: does some torso height serve it? (needs the
+        # torso shift's region, whose centre the torso goes to, and the robot's bands)
+        self.pose = (
+            PoseCheck(
+                reach.torso,
+                maps.height,
+                robot.nominal_height,
+                robot.step_height,
+                c.shift_max_tilt_rad,
+            )
+            if c.pose_slack_m is not None and reach.torso is not None and c.w_shift > 0
+            else None
+        )
 
     def _triangle_samples(self, feet_idx: np.ndarray, moving: np.ndarray):
         """``validity.triangle_grid`` of each state's staying triangle, kept per triple of
@@ -182,6 +197,34 @@ class StepModel:
 
     def next_leg(self, key: tuple[int, ...]) -> int:
         return self.order[(self.pos_of[key[4]] + 1) % 4]
+
+    def _pose_ok(self, r: _Rows, feet_xyz: np.ndarray, shift: _Shift) -> np.ndarray:
+        """``(n,)``: whether some torso height serves each candidate (``PoseCheck``), the
+        torso over the centre of the 3-D circles' region, or, where that fails, of the flat
+        circles' (found here for the rows that had a 3-D region). Rows with no region at
+        all (a finite ``w_shift`` prices them) are not tested."""
+
+        def serves(rows: np.ndarray, xy: np.ndarray) -> np.ndarray:
+            return self.pose.serves(
+                feet_xyz[r.row[rows]],
+                r.li[rows],
+                self.xyz[r.cand[rows]],
+                xy,
+                r.yaw[rows],
+                r.gradient[rows],
+                self.c.pose_slack_m,
+            )
+
+        ok = ~r.shifts
+        three = np.flatnonzero(r.three_d)
+        ok[three] = serves(three, r.centre[three])
+        retry = three[~ok[three]]
+        if len(retry):
+            got, xy = shift.region(r, retry, False)
+            r.flat[retry] = np.where(got[:, None], xy, np.nan)
+        flat = np.flatnonzero(~ok & np.isfinite(r.flat[:, 0]))
+        ok[flat] = serves(flat, r.flat[flat])
+        return ok
 
     # ---- a batch of states -----------------------------------------------------------------
     def expand(
@@ -239,72 +282,66 @@ class StepModel:
         cand, row = cand[ok], row[ok]
         if not len(cand):
             return out
-        li = legs[row] - 1
-        cxy = self.xy[cand]
-        moving = feet_xy[row, li]  # (n, 2): where the moving foot stands now
+        r = _Rows(cand=cand, row=row, li=legs[row] - 1)
+        r.cxy = self.xy[cand]
+        r.moving = feet_xy[row, r.li]  # (n, 2): where the moving foot stands now
         vx = np.array([t.vx for t in torsos])[row]
         vy = np.array([t.vy for t in torsos])[row]
-        sg = _YAW_SIGN[li]
+        sg = _YAW_SIGN[r.li]
         # the estimated torso yaw after the move, from the sums (one foot changed)
-        nyaw = np.arctan2(
-            vy + sg * (cxy[:, 1] - moving[:, 1]), vx + sg * (cxy[:, 0] - moving[:, 0])
+        r.nyaw = np.arctan2(
+            vy + sg * (r.cxy[:, 1] - r.moving[:, 1]), vx + sg * (r.cxy[:, 0] - r.moving[:, 0])
         )
+        r.yaw = r.nyaw
         feet_xyz = self.xyz[feet_idx]  # (b, 4, 3)
-        # each foot's height above the plane of the four and the landing (the torso
-        # tilted towards it as far as the gait may): the 3-D reach and the limb
-        # clearance's level both read it
-        offsets = (
-            plane_offsets_moved(feet_xyz[row], self.xyz[cand], c.shift_max_tilt_rad)
-            if self.vrange is not None or self.clearance is not None
-            else None
-        )
-        penalty = None
-        yaw = nyaw
+        if self.vrange is not None or self.clearance is not None or self.pose is not None:
+            # each foot's height above the plane of the four and the landing (the torso
+            # tilted towards it as far as the gait may), and that plane: the 3-D reach, the
+            # limb clearance's level and the torso pose check read them
+            r.offsets, r.gradient = plane_fit_moved(
+                feet_xyz[row], self.xyz[cand], c.shift_max_tilt_rad
+            )
         if c.w_shift > 0:
             # the heading the gait will use: the 2-D Kabsch fit of the base state to the
             # new stance (fit_torso_xy_yaw), linear in each foot, so one foot's update
-            ax, ay = self.base_c[li, 0], self.base_c[li, 1]
-            ddx, ddy = cxy[:, 0] - moving[:, 0], cxy[:, 1] - moving[:, 1]
+            ax, ay = self.base_c[r.li, 0], self.base_c[r.li, 1]
+            ddx, ddy = r.cxy[:, 0] - r.moving[:, 0], r.cxy[:, 1] - r.moving[:, 1]
             k_sin = np.array([t.k_sin for t in torsos])[row]
             k_cos = np.array([t.k_cos for t in torsos])[row]
-            yaw = np.arctan2(k_sin + ax * ddy - ay * ddx, k_cos + ax * ddx + ay * ddy)
-            three_d = self.vrange is not None
-            ok = torso_can_shift(
-                feet_xyz if three_d else feet_xy,
-                legs,
-                self.xyz[cand] if three_d else cxy,
-                yaw,
-                self.base,
-                self.range_r,
-                self.shift_margin,
-                c.shift_reach_margin_m,
-                self.vrange,
-                c.shift_max_tilt_rad,
-                offsets if three_d else None,
-                row,
-                self._triangle_samples(feet_idx, legs - 1),
+            r.yaw = np.arctan2(k_sin + ax * ddy - ay * ddx, k_cos + ax * ddx + ay * ddy)
+            shift = _Shift(
+                self, feet_xy, feet_xyz, legs, self._triangle_samples(feet_idx, legs - 1)
             )
+            ok, r.centre = shift.region(r, np.arange(len(r)), self.vrange is not None)
+            if self.pose is not None:
+                # the 3-D circles assume the torso at its nominal height over the plane of
+                # the feet; where they refuse, the pose check at the flat circles' centre
+                # decides (a torso raised over a terrace's edge serves a foot below it)
+                r.three_d = ok
+                r.flat = np.full((len(r), 2), np.nan)
+                todo = np.flatnonzero(~ok)
+                if len(todo):
+                    ok2, r.flat[todo] = shift.region(r, todo, False)
+                    ok = ok | np.isin(np.arange(len(r)), todo[ok2])
+            r.shifts = ok
             if math.isinf(c.w_shift):
-                rejected["torso_shift"] += len(cand) - int(ok.sum())
-                sel = ok
+                rejected["torso_shift"] += len(r) - int(ok.sum())
+                r.keep(ok)
             else:
-                penalty = np.where(ok, 0.0, c.w_shift)
-                sel = None
-            if sel is not None:
-                cand, row, li, cxy, moving, nyaw, yaw = (
-                    a[sel] for a in (cand, row, li, cxy, moving, nyaw, yaw)
-                )
-                if offsets is not None:
-                    offsets = offsets[sel]
-        if self.clearance is not None and len(cand):
+                r.penalty = np.where(ok, 0.0, c.w_shift)
+        if self.clearance is not None and len(r):
             # the limb standing there must clear the faces around it (its shin leans out)
-            ok = self.clearance.ok(li, self.xyz[cand], yaw, offsets[:, 4])
-            rejected["limb_clearance"] += len(cand) - int(ok.sum())
-            cand, row, li, cxy, moving, nyaw = (a[ok] for a in (cand, row, li, cxy, moving, nyaw))
-            if penalty is not None:
-                penalty = penalty[ok]
-        if not len(cand):
+            ok = self.clearance.ok(r.li, self.xyz[r.cand], r.yaw, r.offsets[:, 4])
+            rejected["limb_clearance"] += len(r) - int(ok.sum())
+            r.keep(ok)
+        if self.pose is not None and len(r):
+            ok = self._pose_ok(r, feet_xyz, shift)
+            rejected["torso_pose"] += len(r) - int(ok.sum())
+            r.keep(ok)
+        if not len(r):
             return out
+        cand, row, li, cxy, moving, nyaw = r.cand, r.row, r.li, r.cxy, r.moving, r.nyaw
+        penalty = r.penalty
         # the parabola's X, Y are along and across the desired torso heading (the report's
         # world X, Y for a robot heading along +x): a sideways dodge can be cheaper than an
         # overshoot
@@ -333,6 +370,59 @@ class StepModel:
         parent_near = np.column_stack([s_t, t_xy, tangent])[row]  # (n, 5): s, x, y, ux, uy
         h = self.heuristic(ntx, nty, nyaw, tuple(parent_near.T))
         return Successors(row, cand, step_cost, h, s_t)
+
+
+class _Rows:
+    """The candidates of a batch, one array per attribute, each row a (state, landing):
+    the rules filter them all at once (``keep``)."""
+
+    def __init__(self, **arrays: np.ndarray) -> None:
+        self.__dict__.update(arrays)
+        self.penalty: np.ndarray | None = None
+
+    def __len__(self) -> int:
+        return len(self.cand)
+
+    def keep(self, mask: np.ndarray) -> None:
+        for name, value in vars(self).items():
+            if value is not None:
+                setattr(self, name, value[mask])
+
+
+class _Shift:
+    """The torso-shift check of one batch (``validity.torso_can_shift``), for any subset
+    of its candidate rows, with the 3-D circles or the flat ones."""
+
+    def __init__(self, model: StepModel, feet_xy, feet_xyz, legs, samples) -> None:
+        self.m, self.feet_xy, self.feet_xyz, self.legs, self.samples = (
+            model,
+            feet_xy,
+            feet_xyz,
+            legs,
+            samples,
+        )
+
+    def region(self, r: _Rows, rows: np.ndarray, three_d: bool):
+        """``(ok, centre)`` of candidate rows ``rows`` of ``r`` (centre: the mean of the
+        passing grid points, NaN where none passes; None without the pose check)."""
+        m, c = self.m, self.m.c
+        ok = torso_can_shift(
+            self.feet_xyz if three_d else self.feet_xy,
+            self.legs,
+            m.xyz[r.cand[rows]] if three_d else r.cxy[rows],
+            r.yaw[rows],
+            m.base,
+            m.range_r,
+            m.shift_margin,
+            c.shift_reach_margin_m,
+            m.vrange if three_d else None,
+            c.shift_max_tilt_rad,
+            r.offsets[rows] if three_d else None,
+            r.row[rows],
+            self.samples,
+            centroid=m.pose is not None,
+        )
+        return ok if m.pose is not None else (ok, None)
 
 
 def successor_radius(c, reach: Reach) -> list[float]:

@@ -126,8 +126,16 @@ def plane_offsets_moved(feet_xyz: np.ndarray, cand_xyz: np.ndarray, max_tilt: fl
     least-squares plane through those five points, its tilt clipped to ``max_tilt`` (rad):
     what is left for the limbs once the torso has tilted as far as it may towards the plane
     of its feet. The same numbers as the gait's ``support_region.plane_offsets`` on the
-    five points, one landing per row: the plane's sums are the four feet's plus the
-    landing's, so a 2x2 solve per row, in a few array operations for the whole batch."""
+    five points, one landing per row (``plane_fit_moved``)."""
+    return plane_fit_moved(feet_xyz, cand_xyz, max_tilt)[0]
+
+
+def plane_fit_moved(
+    feet_xyz: np.ndarray, cand_xyz: np.ndarray, max_tilt: float
+) -> tuple[np.ndarray, np.ndarray]:
+    """``plane_offsets_moved`` ``(n, 5)`` and the clipped plane's gradient (dz/dx, dz/dy)
+    ``(n, 2)``: the plane's sums are the four feet's plus the landing's, so a 2x2 solve per
+    row, in a few array operations for the whole batch."""
     c = np.asarray(cand_xyz, dtype=np.float64)[:, :3]  # (n, 3)
     f = np.broadcast_to(np.asarray(feet_xyz, dtype=np.float64)[..., :3], (len(c), 4, 3))
     mean = (f.sum(axis=1) + c) / 5.0  # (n, 3)
@@ -144,7 +152,7 @@ def plane_offsets_moved(feet_xyz: np.ndarray, cand_xyz: np.ndarray, max_tilt: fl
     out = np.empty((len(c), 5))
     out[:, :4] = d[..., 2] - gx[:, None] * d[..., 0] - gy[:, None] * d[..., 1]
     out[:, 4] = e[:, 2] - gx * e[:, 0] - gy * e[:, 1]
-    return out
+    return out, np.column_stack([gx, gy])
 
 
 # the three limbs (index) that stay when limb index i moves, and the five range circles'
@@ -176,7 +184,8 @@ def torso_can_shift(
     offsets: np.ndarray | None = None,
     row: np.ndarray | None = None,
     samples: tuple[np.ndarray, np.ndarray] | None = None,
-) -> np.ndarray:
+    centroid: bool = False,
+) -> np.ndarray | tuple[np.ndarray, np.ndarray]:
     """``(n,)``: whether the crawl gait can place the torso for limb ``leg`` moving from
     ``feet_xy`` to each ``cand_xy`` ``(n, 2|3)``: some point at least ``margin``
     inside the triangle of the three feet that stay lies in all five range circles (the
@@ -200,6 +209,9 @@ def torso_can_shift(
     ``offsets`` ``(n, 5)``: ``plane_offsets_moved(feet_xy, cand_xy, max_tilt)`` when the
     caller has it already; ``samples``: ``triangle_grid`` of the stances' staying
     triangles, likewise (the step search keeps them per triple of footholds).
+
+    With ``centroid``, also ``(n, 2)``: the mean of the grid points that pass, about the
+    torso target the gait will take (the region's centroid; NaN where none passes).
 
     Tested on a grid of points of the triangle, so a region smaller than the grid's spacing
     (1/12 of the triangle) can be missed: the rule errs towards rejecting."""
@@ -230,4 +242,11 @@ def torso_can_shift(
     r2 = np.maximum(radius - reach_margin, 0.0) ** 2
     dx = pts[:, :, None, 0] - cx[:, None, :]  # (n, g, 5)
     dy = pts[:, :, None, 1] - cy[:, None, :]
-    return (((dx * dx + dy * dy) <= r2[:, None, :]).all(axis=2) & inside).any(axis=1)
+    passes = ((dx * dx + dy * dy) <= r2[:, None, :]).all(axis=2) & inside  # (n, g)
+    ok = passes.any(axis=1)
+    if not centroid:
+        return ok
+    count = passes.sum(axis=1)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        xy = np.einsum("ng,ngd->nd", passes, pts) / count[:, None]
+    return ok, xy
