@@ -610,13 +610,11 @@ class CrawlGait(CSpaceTransitions, Gait):
                 and indexed
                 and not track.clean_since(undo.mark)
             ):
-                # re-plan from this step's stance; when there is no plan from there (a foot
-                # an earlier step put down is the trouble), from the step before, and so on.
-                # A shift that was not clean (all four feet down) is the stance's fault, not
-                # this step's landing: start a step back. And each time the same step fails
-                # again (the new plans keep the stance that fails it), one step further back
+                # re-plan from this step's stance, or further back (replan_start); when
+                # there is no plan from there (a foot an earlier step put down is the
+                # trouble), from the step before, and so on
                 failures[k] = failures.get(k, 0) + 1
-                first = min((0 if shift_clean else 1) + failures[k] - 1, len(history) - 1)
+                first = replan_start(shift_clean, failures[k], len(history))
                 replanned = False
                 for back in range(first, min(first + MAX_BACKTRACK, len(history))):
                     if replans >= self.max_replans:
@@ -890,6 +888,15 @@ class CrawlGait(CSpaceTransitions, Gait):
                 "torso_height": self.torso_height,
             },
         )
+
+
+def replan_start(shift_clean: bool, failures: int, walked: int) -> int:
+    """How many steps back the closed loop's first re-plan starts, for a step that was not
+    clean for the ``failures``-th time, ``walked`` steps into the walk: 0 (from its own
+    stance) the first time its swing fails. A shift that failed (all four feet down, before
+    the swing) is the stance's fault, not the landing's: one step back. And each time the
+    same step fails again (the new plans kept the stance that fails it), one further back."""
+    return max(0, min((0 if shift_clean else 1) + failures - 1, walked - 1))
 
 
 @dataclass(frozen=True)

@@ -6,7 +6,7 @@ Three stages count why they turned something down, per run:
   region, unknown, cost, height_spread, reach, body_clearance, dead_end, budget), candidate
   torso states;
 - the step planner: ``step_rejections`` (height, kinematics, torso_shift, limb_clearance,
-  banned), candidate footholds;
+  torso_pose, banned), candidate footholds;
 - the crawl: ``tick_failures`` (ik, self_collision, env_collision, unstable), control ticks.
   A row that has no ``tick_failures`` gets it from its columns: ``ik_failures`` (ticks),
   ``self_collision_s`` and ``env_collision_s`` over the tick ``dt`` (``1 / gait.rate_hz`` from
@@ -38,10 +38,11 @@ import pandas as pd
 
 from quadnav.io.results import RESULT_FILE
 from quadnav.planning.body.base import BODY_REJECTIONS
+from quadnav.planning.steps.successors import REJECTIONS
 
-# the step planner's rules (quadnav.planning.steps.astar.REJECTIONS; any other key a row
-# has is shown after these)
-STEP_REJECTIONS = ("height", "kinematics", "torso_shift", "limb_clearance", "banned")
+# the step planner's rules, in order (any other key a row has, from an older or a plugin
+# planner, is shown after these)
+STEP_REJECTIONS = REJECTIONS
 TICK_FAILURES = ("ik", "self_collision", "env_collision", "unstable")
 # a crawl's failure statuses, one per tick failure (quadnav.verdict)
 TICK_STATUSES = ("ik_failure", "self_collision", "env_collision", "unstable")

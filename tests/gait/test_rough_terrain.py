@@ -107,3 +107,24 @@ def test_ramp_start_of_15_degrees_is_walked_cleanly(robot, yaw_deg):
     motion = walk(robot, world, maps, plan)
     assert_clean(motion)
     assert motion.flags == ()
+
+
+@pytest.mark.parametrize(
+    "shift_clean, failures, walked, back",
+    [
+        (True, 1, 10, 0),  # a swing failed: re-plan from this step's stance
+        (False, 1, 10, 1),  # the shift failed: the stance is the trouble, one step back
+        (True, 3, 10, 2),  # the third failure of the same step: two steps back
+        (False, 3, 10, 3),
+        (False, 1, 1, 0),  # the first step: nowhere further back to go
+        (True, 9, 4, 3),
+    ],
+)
+def test_the_closed_loop_replans_further_back_when_a_stance_keeps_failing(
+    shift_clean, failures, walked, back
+):
+    # on terraces a stance across three treads failed its shift; re-planning that step's
+    # landing again and again (the new plans kept the stance) spent all ten re-plans
+    from quadnav.gait.crawl import replan_start
+
+    assert replan_start(shift_clean, failures, walked) == back

@@ -10,7 +10,7 @@ from quadnav.io.results import empty_row, write_result
 from quadnav.io.tables import main
 from quadnav.planning.body.base import BODY_REJECTIONS
 
-STEP_KEYS = ("height", "kinematics", "torso_shift", "limb_clearance", "banned")
+STEP_KEYS = ("height", "kinematics", "torso_shift", "limb_clearance", "torso_pose", "banned")
 
 
 def body(**counts):

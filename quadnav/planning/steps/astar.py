@@ -34,6 +34,15 @@ Where the search departs from the report (each departure has a switch):
   much instead of forbidding it.
 - **Limb clearance** (new; ``limb_clearance_m: null`` turns it off): the limb standing on a
   foothold must clear the terrain around it (``limb_clearance.py``).
+- **Torso pose** (new; ``pose_slack_m: null`` turns it off): some torso height must serve
+  the step the way the gait will ask (``pose_check.PoseCheck``): over the centre of the
+  shift region, tilted to the plane of the feet, every limb of the step's waypoint inside
+  its reach band by ``pose_slack_m`` and the torso and shoulders clear of the terrain.
+  The circles above are sampled at the nominal height: on terraces a stance across three
+  treads passed them and the walk failed its IK (issue 15). Where the 3-D circles refuse
+  a step (they assume the torso at its nominal height over the plane of the feet), the
+  centre of the flat circles' region may serve it instead: a torso raised over a tread's
+  edge serves a foot below it, and the gait then takes that centre too.
 - **Cost** (Algorithm 6): the hybrid cost parabola
   ``w_x (X_d - X)^2 + w_y (Y_d - Y)^2 + w_c C(X, Y)`` around the desired foothold
   ``(X_d, Y_d)``: the base-state foot when the torso is shifted along the body path from

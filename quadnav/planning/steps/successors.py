@@ -15,8 +15,10 @@ arithmetic, was the cost of scoring one state at a time). For each state:
    State-Is-Kinematically-Valid (``validity.move_is_valid``); the torso shift
    (``validity.torso_can_shift``: some point of the staying feet's triangle, shrunk by the
    robot's support margin, in all five range circles at the heading the gait will take,
-   with 3-D reach); the limb clearance (``limb_clearance.LimbClearance``); the closed
-   loop's banned moves (the planner's loop checks those);
+   with 3-D reach); the limb clearance (``limb_clearance.LimbClearance``); the torso pose
+   (``pose_check.PoseCheck``: some torso height over the shift region's centre serves the
+   step's limbs and clears the body; where the 3-D circles refused, the flat circles'
+   centre is tried); the closed loop's banned moves (the planner's loop checks those);
 4. the step cost (Algorithm 6's hybrid parabola along and across the desired heading, the
    foothold cost, the stability hinge on the next swing's support triangle) and the
    heuristic of the estimated torso after the move.
