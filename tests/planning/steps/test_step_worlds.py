@@ -189,20 +189,27 @@ def test_every_step_leaves_the_crawl_a_torso_position():
     assert empty_support_regions(inputs, priced) == 0
 
 
-def test_the_plain_reference_plans_the_same_steps():
+@pytest.mark.parametrize("height", [0.1, 0.35])
+def test_the_plain_reference_plans_the_same_steps(height):
     """benchmarks/reference_steps.py scores every candidate one at a time in plain Python;
     the vectorised model must make the same plan, step for step, on a world where the
-    height, the 3-D reach and the limb clearance all have their say (a 0.2 m step up)."""
+    height, the 3-D reach, the limb clearance and the torso pose all have their say (a step
+    up; at 0.35 m the pose check turns hundreds of candidates down, and serves hundreds
+    the 3-D circles refused from the flat circles' centre)."""
     from benchmarks.reference_steps import PlainAStar
 
-    inputs = Inputs("step")
+    inputs = Inputs("step", f"world.step_height={height}")
     params = {k: v for k, v in inputs.cfg.planner.steps.items() if k != "_target_"}
+    # the expansion budget only: the plain planner is slow, and the clock must not decide
+    params["max_time_s"] = 1e6
     one = inputs.plan(AStarStepPlanner(**{**params, "expand_batch": 1}))
     plain = inputs.plan(PlainAStar(**params))
     np.testing.assert_array_equal(plain.indices, one.indices)
     assert plain.cost == pytest.approx(one.cost, rel=1e-12)
     assert plain.rejections == one.rejections
-    assert sum(one.rejections.values()) > 0  # the rules were exercised
+    assert one.rejections["torso_shift"] > 0 and one.rejections["torso_pose"] > 0
+    if height > 0.3:
+        assert one.rejections["limb_clearance"] > 0 and one.rejections["torso_pose"] > 100
 
 
 def test_a_turned_start_turns_over_several_steps():
