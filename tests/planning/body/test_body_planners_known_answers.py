@@ -79,3 +79,27 @@ def test_ompl_failure_reports_its_time(walled_maps):
         )
     assert 0.2 <= info.value.metrics["hl_search_s"] < 60.0
     assert info.value.metrics["hl_expansions"] > 0
+
+
+def test_a_move_that_turns_crabs_against_its_halfway_heading():
+    """A 0.1 m step forwards while turning 22.5 degrees: its heading halfway is 11.25
+    degrees, so it pays w_crab * 0.1 * sin^2(11.25 deg) on top of its metric length and
+    w_turn per radian turned."""
+    from quadnav.planning.body.astar import MOVES
+
+    planner = AStarBodyPlanner(w_crab=2.0, w_turn=5.0)
+    lat = Lattice.around(START, REGION, 0.1, 0.1, 16)
+    cost = planner._plane_move_costs(lat)
+    turn = math.radians(22.5)
+    for dk in (1, -1):
+        m = MOVES.tolist().index([1, 0, dk])
+        expected = math.hypot(0.1, turn) + 2.0 * 0.1 * math.sin(turn / 2) ** 2 + 5.0 * turn
+        assert cost[0, m] == pytest.approx(expected, rel=1e-12)
+
+
+def test_a_spent_time_budget_is_no_body_path(obstacle_maps):
+    with pytest.raises(StageFailure, match=r"time_budget_s=1e-09 ran out") as info:
+        AStarBodyPlanner(time_budget_s=1e-9).plan(obstacle_maps, REGION, BASE, START, GOAL)
+    assert info.value.status == "no_body_path"
+    assert info.value.metrics["hl_expansions"] == 0
+    assert info.value.metrics["body_rejections"]["budget"] == 1

@@ -245,3 +245,17 @@ def test_a_torso_point_over_unknown_height_is_counted_as_unknown_first(rule):
     counts = dict.fromkeys(BODY_REJECTIONS, 0)
     trav.cost_one(2.5, 2.0, 0.0, counts=counts)
     assert counts[rule] == 1 and BODY_REJECTIONS[int(trav.reasons(2.5, 2.0, 0.0))] == rule
+
+
+def test_the_configs_side_slope_weight_reaches_the_cost():
+    """A plane rising 0.1 m per m across the heading (feet on cell centres): the default
+    w_side_slope = 2 costs 2 * 0.1^2; along the heading the same plane costs nothing."""
+    from quadnav.planning.body.traversability import StateCostConfig
+
+    region = (3.0, 1.0, 7.0, 5.0)
+    grid = GridMap.from_region(region, 0.01)
+    x, y = grid.mesh_xy()
+    maps = make_maps(0.1 * (y - 3.0), np.zeros_like(x), region, 0.01)
+    trav = StateCostConfig().traversability(maps, BASE)
+    assert float(trav.cost(5.0, 3.0, 0.0)) == pytest.approx(2.0 * 0.1**2, rel=1e-9)
+    assert float(trav.cost(5.0, 3.0, 0.5 * math.pi)) == pytest.approx(0.0, abs=1e-12)
