@@ -116,6 +116,7 @@ def reference(cfg, w, robot, maps, path, plan, cpu: float, repeat: int) -> None:
     from benchmarks.reference_steps import PlainAStar
 
     params = {k: v for k, v in cfg.planner.steps.items() if k != "_target_"}
+    params["max_time_s"] = 1e6  # the plain planner is slow: the expansion budget alone decides
     one = AStarStepPlanner(**{**params, "expand_batch": 1})
     plain = PlainAStar(**params)
     times = {}
