@@ -4,7 +4,10 @@ For every step of the FootstepPlan:
 
 1. **Torso shift** to the centroid of the support triangle (the three feet that stay, shrunk
    by ``support_margin``) ∩ the five range circles, each shrunk by its foot's offset from
-   the plane of the feet (``support_region.torso_target``, ``reach_model``). The height
+   the plane of the feet (``support_region.torso_target``, ``reach_model``); where no
+   torso height serves the step there and one serves it better over the centre of the
+   flat circles' region, that centre (the step planner's ``pose_check.PoseCheck``, the same
+   test: a torso raised over a terrace's edge serves a foot below it). The height
    and the rotation are chosen together (``torso_rotation.TorsoPose``) so that every limb
    the waypoint serves (the stance, the moving foot's whole swing) is inside its reach
    band and the torso clears the terrain (``torso_height=terrain``: the report's terrain
@@ -22,6 +25,10 @@ stance while it touches the terrain within its radius). When a segment collides,
 ``cspace_planner=ompl`` replaces its bad stretch with an OMPL path from the last clear
 configuration before it to the first clear one after it (the moving limb's joint space for
 a swing, the torso pose for a shift). A final shift settles the torso over the last stance.
+
+Closed loop (``max_replans``): a step whose motion is not clean is undone and the rest of
+the walk re-planned by the step planner, from that step's stance or further back
+(``replan_start``: a failed shift, or the same step failing again, is the stance's fault).
 """
 
 from __future__ import annotations
