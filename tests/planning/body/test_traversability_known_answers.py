@@ -259,3 +259,49 @@ def test_the_configs_side_slope_weight_reaches_the_cost():
     trav = StateCostConfig().traversability(maps, BASE)
     assert float(trav.cost(5.0, 3.0, 0.0)) == pytest.approx(2.0 * 0.1**2, rel=1e-9)
     assert float(trav.cost(5.0, 3.0, 0.5 * math.pi)) == pytest.approx(0.0, abs=1e-12)
+
+
+def test_a_foot_cost_exactly_at_the_threshold_is_allowed():
+    """Feet on cell centres (0.01 m cells), one over a cell costing exactly the threshold."""
+    region = (3.0, 1.0, 7.0, 5.0)
+    grid = GridMap.from_region(region, 0.01)
+    x, y = grid.mesh_xy()
+    at_foot = (np.abs(x - 5.67) < 0.005) & (np.abs(y - 3.61) < 0.005)
+    cost = np.where(at_foot, 0.9, 0.0)
+    trav = Traversability(make_maps(np.zeros_like(x), cost, region, 0.01), BASE, 0.9)
+    assert float(trav.cost(5.0, 3.0, 0.0)) == pytest.approx(0.9, abs=1e-12)
+    assert trav.cost_one(5.0, 3.0, 0.0) == pytest.approx(0.9, abs=1e-12)
+    assert trav.why_untraversable(5.0, 3.0, 0.0) == "traversable"
+    trav = Traversability(make_maps(np.zeros_like(x), cost, region, 0.01), BASE, 0.89)
+    assert trav.why_untraversable(5.0, 3.0, 0.0) == "a foot's cost 0.9 exceeds cost_threshold=0.89"
+
+
+def test_a_map_whose_origin_is_off_its_diagonal():
+    """Maps starting at (3, 1): x and y origins differ, so each lookup must use its own;
+    the scalar and both lattice paths still equal ``cost``."""
+    region = (3.0, 1.0, 7.0, 5.0)
+    grid = GridMap.from_region(region, 0.05)
+    x, y = grid.mesh_xy()
+    h = 0.2 * np.sin(2.0 * x) * np.cos(1.5 * y) + 0.05 * (x - 3.0)
+    cost = 0.5 + 0.4 * np.sin(3.0 * x + y)
+    trav = Traversability(make_maps(h, cost, region, 0.05), BASE, **RULES)
+    xs, ys = np.arange(3.713, 6.3, 0.07), np.arange(1.61, 4.4, 0.083)
+    yaws = np.array([0.0, 0.7, -2.0])
+    k, j, i = np.meshgrid(np.arange(3), np.arange(len(ys)), np.arange(len(xs)), indexing="ij")
+    vec = trav.cost(xs[i], ys[j], yaws[k])
+    _same(trav.cost_grid(xs, ys, yaws), vec)
+    one = [
+        trav.cost_one(a, b, c)
+        for a, b, c in zip(xs[i].ravel(), ys[j].ravel(), yaws[k].ravel(), strict=True)
+    ]
+    _same(np.reshape(one, vec.shape), vec)
+    assert 0.05 < np.isfinite(vec).mean() < 0.95
+
+
+def test_a_foot_off_the_map_is_counted_as_region_without_height_rules():
+    _, _, h, c = _flat()
+    trav = Traversability(make_maps(h, c, REGION, 0.05), BASE)
+    assert not trav.needs_height
+    counts = dict.fromkeys(BODY_REJECTIONS, 0)
+    assert trav.cost_one(0.2, 2.0, 0.0, counts=counts) == math.inf
+    assert counts["region"] == 1 and sum(counts.values()) == 1
