@@ -103,3 +103,22 @@ def test_a_spent_time_budget_is_no_body_path(obstacle_maps):
     assert info.value.status == "no_body_path"
     assert info.value.metrics["hl_expansions"] == 0
     assert info.value.metrics["body_rejections"]["budget"] == 1
+
+
+def test_terrain_beyond_the_goal_the_search_never_meets_is_not_counted():
+    """Unknown terrain from x = 9.4 m: goal states (within 0.25 of (8.5, 3)) have neighbours
+    over it, but the search stops at the first goal state it pops and never expands one, so
+    nothing is turned down: every count is 0, as on flat ground."""
+    from body_worlds import field, make_maps
+
+    from quadnav.planning.body.base import BODY_REJECTIONS
+
+    x, _ = field()
+    cost = np.where(x >= 9.4, np.nan, 0.0)
+    maps = make_maps(np.zeros_like(x), cost, REGION, 0.05)
+    planner = AStarBodyPlanner(heuristic="report")
+    path = planner.plan(maps, REGION, BASE, START, GOAL)
+    assert path.rejections == dict.fromkeys(BODY_REJECTIONS, 0)
+    trav = planner.cfg.traversability(maps, BASE)
+    assert not np.isfinite(trav.cost(8.8, 3.0, 0.0))  # a goal state's neighbour: refused
+    assert np.isfinite(trav.cost(8.7, 3.0, 0.0))
