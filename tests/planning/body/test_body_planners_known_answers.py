@@ -122,3 +122,49 @@ def test_terrain_beyond_the_goal_the_search_never_meets_is_not_counted():
     trav = planner.cfg.traversability(maps, BASE)
     assert not np.isfinite(trav.cost(8.8, 3.0, 0.0))  # a goal state's neighbour: refused
     assert np.isfinite(trav.cost(8.7, 3.0, 0.0))
+
+
+def _exact_bound(planner, maps):
+    cfg = planner.cfg
+    trav = cfg.traversability(maps, BASE)
+    lat = Lattice.around(START, REGION, cfg.dx, cfg.dy, cfg.n_yaw)
+    foot = trav.cost_grid(lat.xs, lat.ys, lat.yaws)
+    foot[:, [0, -1], :] = foot[:, :, [0, -1]] = np.inf
+    entry = np.where(np.isfinite(foot), cfg.w_g * foot, np.inf).ravel()
+    return lat, planner._lattice_bound(lat, entry, planner._goal_error(lat, GOAL))
+
+
+def test_the_exact_bound_is_the_cost_to_go_on_a_cost_field():
+    """On a floor whose cost varies (so a move's cost depends on its direction: entering the
+    dearer state costs more), the exact bound at the start is the optimal plan's cost, which
+    the admissible report heuristic finds too."""
+    from body_worlds import field, make_maps
+
+    x, y = field()
+    cost = 0.2 + 0.15 * np.sin(1.3 * x) * np.cos(0.9 * y) + 0.05 * x
+    maps = make_maps(np.zeros_like(x), cost, REGION, 0.05)
+    kw = {"goal_threshold": 1e-6}
+    planner = AStarBodyPlanner(heuristic="lattice", **kw)
+    path = planner.plan(maps, REGION, BASE, START, GOAL)
+    report = AStarBodyPlanner(heuristic="report", **kw).plan(maps, REGION, BASE, START, GOAL)
+    assert path.cost == pytest.approx(report.cost, rel=1e-9)
+    lat, bound = _exact_bound(planner, maps)
+    assert bound[lat.index_of(START)] == pytest.approx(path.cost, abs=1e-6)
+
+
+def test_the_exact_bound_with_free_moves_on_free_ground():
+    """step_weight, w_crab and w_turn 0 on a cost-free floor: every edge of the bound's
+    graph costs 0 (kept by its floor), so every state reaches the goal at cost 0."""
+    from body_worlds import field, make_maps
+
+    x, _ = field()
+    maps = make_maps(np.zeros_like(x), np.zeros_like(x), REGION, 0.05)
+    planner = AStarBodyPlanner(
+        heuristic="lattice", step_weight=0.0, w_crab=0.0, w_turn=0.0, goal_threshold=1e-6
+    )
+    lat, bound = _exact_bound(planner, maps)
+    inside = np.isfinite(bound)
+    assert inside.mean() > 0.5
+    np.testing.assert_allclose(bound[inside], 0.0, atol=1e-6)
+    path = planner.plan(maps, REGION, BASE, START, GOAL)
+    assert path.cost == pytest.approx(0.0, abs=1e-9)
