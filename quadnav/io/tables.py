@@ -391,6 +391,16 @@ BEYOND_REPORT = (
         "planner.steps.limb_clearance_m=0.02",
         "null",
     ),
+    (
+        "step planner's torso pose check (some torso height serves each step)",
+        "planner.steps.pose_slack_m=0.03",
+        "null",
+    ),
+    (
+        "step planner's turn limit (11 deg of heading a step)",
+        "planner.steps.turn_limit=true",
+        "false",
+    ),
     ("the crawl's closed loop (an unclean step is re-planned)", "gait.max_replans=10", "0"),
 )
 
