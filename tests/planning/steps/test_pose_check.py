@@ -9,12 +9,14 @@ torso raised over the tread's edge serves, and a stance across three treads, whi
 
 from __future__ import annotations
 
+import dataclasses
+
 import numpy as np
 import pytest
 
 from quadnav.gait.support_region import fit_torso_xy_yaw
 from quadnav.maps.grid_map import GridMap
-from quadnav.planning.steps.pose_check import PoseCheck
+from quadnav.planning.steps.pose_check import SERVE_SLACK, PoseCheck
 from quadnav.planning.steps.validity import plane_fit_moved, torso_can_shift
 from quadnav.robot.torso_reach import torso_reach
 
@@ -132,3 +134,58 @@ def test_a_stance_across_three_treads_is_refused_though_the_circles_pass(robosim
     ok, xy, yaw = shift_centre(robosimian, feet, 4, landing, three_d=True)
     assert ok
     assert serve(check_on(robosimian, terraces_map()), feet, 4, landing, xy, yaw)[0] < 0.0
+
+
+def test_the_crawl_takes_the_centre_the_step_planner_kept_the_descent_for(robosimian):
+    """The gait asks the same question (``CrawlGait._served_xy``): its torso goes over the
+    centre of the 3-D circles' region where a torso height serves the step from there, and
+    over the flat circles' centre where that region leaves it unserved."""
+    from quadnav.gait.crawl import CrawlGait
+    from quadnav.gait.support_region import plane_offsets, torso_target
+
+    model = robosimian[0]
+    spec, reach = model.spec, model.reach
+    feet = np.array([[5.9, 2.8, 0.75], [6.2, 1.7, 0.4], [4.8, 1.4, 0.4], [4.8, 2.8, 0.4]])
+    landing = np.array([6.3, 2.8, 0.4])
+    after = feet.copy()
+    after[0] = landing
+    heading = fit_torso_xy_yaw(after[:, :2], spec.base_state)[1]
+    radii, margin = reach.range_radius, spec.support_margin
+    target = torso_target(
+        feet,
+        after,
+        1,
+        heading,
+        spec.base_state,
+        radii,
+        margin,
+        vertical_offset=plane_offsets(np.vstack([feet, landing]), TILT),
+        vertical_range=reach.vertical,
+    )
+    check = check_on(robosimian, terraces_map())
+    xy = CrawlGait()._served_xy(
+        check, target, feet, landing, 1, heading, spec.base_state, radii, margin, TILT
+    )
+    ok, flat = torso_can_shift(
+        feet[:, :2],
+        1,
+        landing[None, :2],
+        np.array([heading]),
+        spec.base_state,
+        radii,
+        margin,
+        0.0,
+        centroid=True,
+    )
+    # the 3-D region's own centre serves it here (the planner's grid, 3 cm inside every
+    # circle, found no 3-D point and served it from the flat centre): the crawl keeps it
+    assert not target.empty and ok[0]
+    assert serve(check, feet, 1, landing, target.xy, heading)[0] >= SERVE_SLACK
+    np.testing.assert_array_equal(xy, target.xy)
+    # with no 3-D region, the flat circles' centre, which serves the step
+    empty = dataclasses.replace(target, empty=True)
+    xy = CrawlGait()._served_xy(
+        check, empty, feet, landing, 1, heading, spec.base_state, radii, margin, TILT
+    )
+    np.testing.assert_allclose(xy, flat[0])
+    assert serve(check, feet, 1, landing, xy, heading)[0] >= SERVE_SLACK
