@@ -437,7 +437,7 @@ class CrawlGait(CSpaceTransitions, Gait):
         tilt = self.rotation.max_tilt if self.rotation.mode == "optimise" else 0.0
         torso = getattr(robot.reach, "torso", None)
         check = (
-            PoseCheck(torso, maps.height, nominal_h, apex, tilt)
+            PoseCheck(torso, maps.height, nominal_h, apex)
             if torso is not None and self.torso_height == "reach"
             else None
         )

@@ -69,7 +69,8 @@ class PoseCheck:
     """The torso-pose test of one plan: a height map dilated once, then ``slack`` per batch.
 
     ``torso``: the robot's ``TorsoReach``; ``height``: the terrain; ``nominal_height``,
-    ``step_height``: the robot's; ``max_tilt``: the gait's (rad)."""
+    ``step_height``: the robot's. The plane each step's torso is tilted to comes with the
+    step, its tilt already clipped to the gait's (``validity.plane_fit_moved``)."""
 
     def __init__(
         self,
@@ -77,13 +78,11 @@ class PoseCheck:
         height: GridMap,
         nominal_height: float,
         step_height: float,
-        max_tilt: float,
     ) -> None:
         self.band = torso.band
         scale = float(nominal_height) / NOMINAL
         self.nominal = float(nominal_height)
         self.apex = float(step_height)
-        self.max_tilt = float(max_tilt)
         self.clearance = BODY_CLEARANCE * scale
         self.fold = 0.5 * FOLD_MARGIN * scale  # the gait's hard barrier takes half of it
         self.span = SPAN * scale

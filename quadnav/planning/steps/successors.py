@@ -147,13 +147,7 @@ class StepModel:
         # the gait's own question of a kept step: does some torso height serve it? (needs the
         # torso shift's region, whose centre the torso goes to, and the robot's bands)
         self.pose = (
-            PoseCheck(
-                reach.torso,
-                maps.height,
-                robot.nominal_height,
-                robot.step_height,
-                c.shift_max_tilt_rad,
-            )
+            PoseCheck(reach.torso, maps.height, robot.nominal_height, robot.step_height)
             if c.pose_slack_m is not None and reach.torso is not None and c.w_shift > 0
             else None
         )

@@ -63,7 +63,7 @@ def serve(check, feet, leg, landing, xy, yaw=0.0):
 def check_on(robosimian, height: GridMap) -> PoseCheck:
     model, torso = robosimian
     spec = model.spec
-    return PoseCheck(torso, height, spec.nominal_height, spec.step_height, TILT)
+    return PoseCheck(torso, height, spec.nominal_height, spec.step_height)
 
 
 def base_feet(robosimian) -> np.ndarray:
