@@ -228,7 +228,7 @@ class PlainStepModel(StepModel):
             np.array([yaw]),
             np.array([gradient]),
         )[0]
-        return bool(slack >= self.c.pose_slack_m)
+        return bool(slack >= self.pose_slack)
 
     def _can_shift(
         self, feet, li, land, yaw, offsets, radius_r, three_d

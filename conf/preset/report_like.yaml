@@ -16,4 +16,4 @@ planner:
     heuristic: report            # Algorithm 7's distance to the goal
     h_step_cost: false           # ... with the plain heuristic weight
     limb_clearance_m: null       # footholds are not checked against the limbs standing on them
-    pose_slack_m: null           # no torso pose check (it needs the torso-shift check's region anyway)
+    pose_check: false            # no torso pose check (it needs the torso-shift check's region anyway)

@@ -60,7 +60,7 @@ from quadnav.gait.torso_rotation import TorsoPose, TorsoRotation
 from quadnav.gait.transitions import CSpaceTransitions, _not_better
 from quadnav.maps.terrain import TerrainMaps
 from quadnav.planning.steps.base import FootstepPlan
-from quadnav.planning.steps.pose_check import SERVE_SLACK, PoseCheck
+from quadnav.planning.steps.pose_check import PoseCheck, serve_slack
 from quadnav.planning.steps.validity import plane_fit_moved, torso_can_shift
 from quadnav.robot.reach_model import reach_band
 from quadnav.robot.torso_reach import (
@@ -349,7 +349,7 @@ class CrawlGait(CSpaceTransitions, Gait):
 
     def _served_xy(self, check, target, before, pf, leg, heading, base, radii, shrink, tilt):
         """Where the torso goes for a step: the support region's centre (``target``), unless
-        no torso height serves the step there with ``SERVE_SLACK`` to spare and one serves it
+        no torso height serves the step there with ``serve_slack`` to spare and one serves it
         better over the centre of the region the flat range circles leave (the step
         planner's ``PoseCheck`` fallback, the same test: the 3-D circles assume the torso at
         its nominal height over the plane of the feet, and a torso raised over a terrace's
@@ -366,7 +366,7 @@ class CrawlGait(CSpaceTransitions, Gait):
             )
 
         here = slack(target.xy) if not target.empty else -np.inf
-        if here >= SERVE_SLACK:
+        if here >= serve_slack(check.nominal):
             return target.xy
         ok, flat = torso_can_shift(
             feet[:, :2],

@@ -393,8 +393,8 @@ BEYOND_REPORT = (
     ),
     (
         "step planner's torso pose check (some torso height serves each step)",
-        "planner.steps.pose_slack_m=0.03",
-        "null",
+        "planner.steps.pose_check=true",
+        "false",
     ),
     (
         "step planner's turn limit (11 deg of heading a step)",

@@ -44,12 +44,13 @@ shift_max_tilt_rad: 0.35 # the torso tilts this far towards the plane of its fee
 limb_clearance_m: 0.02   # a foothold is kept only when the limb standing there (shin, knee, ankle: the robot's
                          # limb underside, robot/limb_underside.py) clears the terrain around it by this much
                          # (metres); a shin leans out over a block beside its foot. null turns the check off
-pose_slack_m: 0.03       # a step is kept only when some torso height serves it (planning/steps/pose_check.py): over
+pose_check: true         # a step is kept only when some torso height serves it (planning/steps/pose_check.py): over
                          # the shift region's centre, tilted to the plane of the feet, every limb of the step's waypoint
-                         # (the four feet, the landing, the swing's corners) at least this far (metres) inside its reach
-                         # band and the torso and shoulders clear of the terrain, as the gait will ask (0.03: the gait's own
-                         # pose differs a little; every waypoint it left short of its band on terraces had < 0.03 here);
-                         # null turns it off
+                         # (the four feet, the landing, the swing's corners) inside its reach band by pose_slack_m and
+                         # the torso and shoulders clear of the terrain, as the gait will ask (false: the report's)
+pose_slack_m: null       # ... that far inside (metres); null = the robot's: 0.03 m at robosimian's 0.65 m nominal height,
+                         # scaled by nominal height (the gait's own pose differs a little; every waypoint it left short
+                         # of its band on terraces had < 0.03 m here)
 max_start_snap_m: 0.2    # the start's base-state feet must have a foothold this close (metres)
 max_expansions: 20000    # expansion budget; then status no_step_plan
 max_time_s: 5.0          # budget of one plan in CPU seconds (the same on a loaded machine); then status no_step_plan

@@ -34,7 +34,7 @@ Where the search departs from the report (each departure has a switch):
   much instead of forbidding it.
 - **Limb clearance** (new; ``limb_clearance_m: null`` turns it off): the limb standing on a
   foothold must clear the terrain around it (``limb_clearance.py``).
-- **Torso pose** (new; ``pose_slack_m: null`` turns it off): some torso height must serve
+- **Torso pose** (new; ``pose_check: false`` turns it off): some torso height must serve
   the step the way the gait will ask (``pose_check.PoseCheck``): over the centre of the
   shift region, tilted to the plane of the feet, every limb of the step's waypoint inside
   its reach band by ``pose_slack_m`` and the torso and shoulders clear of the terrain.
@@ -135,7 +135,8 @@ class AStarStepPlannerConfig:
     shift_3d: bool = True
     shift_max_tilt_rad: float = 0.35
     limb_clearance_m: float | None = 0.02
-    pose_slack_m: float | None = 0.03  # pose_check.SERVE_SLACK
+    pose_check: bool = True
+    pose_slack_m: float | None = None  # None: pose_check.SERVE_SLACK, scaled to the robot
     max_start_snap_m: float = 0.2
     max_expansions: int = 20000
     max_time_s: float = 5.0
@@ -236,7 +237,11 @@ class AStarStepPlanner(StepPlanner):
             v = c.limb_clearance_m
             need("limb_clearance_m", number(v) and v >= 0, "must be >= 0 (metres) or null (off)")
         if c.pose_slack_m is not None:
-            need("pose_slack_m", number(c.pose_slack_m), "must be a number (metres) or null (off)")
+            need(
+                "pose_slack_m",
+                number(c.pose_slack_m),
+                "must be a number (metres) or null for the robot's",
+            )
         if c.successor_radius is not None:
             r = c.successor_radius
             need(

@@ -49,9 +49,15 @@ COARSE, FINE = 15, 9  # heights per pass: 5 cm, then 1.25 cm apart (robosimian)
 # the slack (m) a step needs here for the gait to serve it: the gait's own pose differs (it
 # turns the feet to the terrain, weighs a height prior, bounds the attitude's change), and
 # over the 936 steps of six terraces plans every waypoint the gait left short of its band
-# had less than 0.03 m here (the step planner's default pose_slack_m; the gait's choice
-# between the two region centres reads it too)
+# had less than 0.03 m here (robosimian's: the step planner's default pose_slack_m and the
+# gait's choice between the two region centres scale it with the robot, serve_slack)
 SERVE_SLACK = 0.03
+
+
+def serve_slack(nominal_height: float) -> float:
+    """``SERVE_SLACK`` scaled to a robot of ``nominal_height`` (m), as the other margins are:
+    3 cm is 5 % of robosimian's limb and 10 % of a Go1's."""
+    return SERVE_SLACK * (float(nominal_height) / NOMINAL)
 
 
 def attitude(yaw: np.ndarray, gradient: np.ndarray) -> np.ndarray:

@@ -35,7 +35,7 @@ from quadnav.maps.terrain import TerrainMaps
 from quadnav.planning.steps.heuristic import StepHeuristic
 from quadnav.planning.steps.limb_clearance import LimbClearance
 from quadnav.planning.steps.path_track import PathTrack
-from quadnav.planning.steps.pose_check import PoseCheck
+from quadnav.planning.steps.pose_check import PoseCheck, serve_slack
 from quadnav.planning.steps.stability import centroid_margin_moved, stance_margin
 from quadnav.planning.steps.torso_estimate import base_offset
 from quadnav.planning.steps.validity import (
@@ -148,8 +148,13 @@ class StepModel:
         # torso shift's region, whose centre the torso goes to, and the robot's bands)
         self.pose = (
             PoseCheck(reach.torso, maps.height, robot.nominal_height, robot.step_height)
-            if c.pose_slack_m is not None and reach.torso is not None and c.w_shift > 0
+            if c.pose_check and reach.torso is not None and c.w_shift > 0
             else None
+        )
+        self.pose_slack = (
+            float(c.pose_slack_m)
+            if c.pose_slack_m is not None
+            else serve_slack(robot.nominal_height)
         )
 
     def _triangle_samples(self, feet_idx: np.ndarray, moving: np.ndarray):
@@ -208,7 +213,7 @@ class StepModel:
                 xy,
                 r.yaw[rows],
                 r.gradient[rows],
-                self.c.pose_slack_m,
+                self.pose_slack,
             )
 
         ok = ~r.shifts
