@@ -9,6 +9,8 @@ shift_min_duration_s: 0.4    # shortest torso shift (s)
 max_rotation_rate: 0.5       # bound on the torso's angular speed, i.e. change per tick x rate (rad/s)
 swing_clearance: 0.05        # the foot crosses this far above the terrain within its radius (m): it lifts straight up, crosses, sets straight down
 max_step_height: 0.3         # ... but never lifts more than this above the higher foothold (m)
+max_foot_tilt_rad: 0.6       # a foot normal to the ground tilts at most this (rad, 34 deg): on a block's edge the map's gradient is no
+                             # surface a sole stands on (59 deg at a 0.23 m block's corner), the foot rests on the edge; null: unbounded (the report)
 swing_min_phase: 0.15        # least share of a swing's time for each of lift, cross and lower (in (0, 1/3))
 height_window: 0.2           # torso_height=terrain: torso height = mean terrain height within this radius, + nominal height (m)
 contact_height: 0.01         # a foot rising straight off (or onto) its foothold is in stance while its sole is within this of the terrain within its radius (m)

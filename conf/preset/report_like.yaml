@@ -5,6 +5,7 @@ gait:
   torso_rotation: fixed          # roll = pitch = 0, yaw = heading (the report)
   cspace_planner: none           # no configuration-space planner for colliding transitions
   max_replans: 0                 # open loop: the plan is walked as planned
+  max_foot_tilt_rad: null        # feet normal to whatever the height map's gradient says
 planner:
   body:
     heuristic: report            # Algorithm 3 only, not the exact cost-to-go

@@ -171,6 +171,7 @@ class CrawlGait(CSpaceTransitions, Gait):
         max_rotation_rate: float = 0.5,
         swing_clearance: float = 0.05,
         max_step_height: float = 0.3,
+        max_foot_tilt_rad: float | None = 0.6,
         height_window: float = 0.2,
         contact_height: float = 0.01,
         torso_height: str = "reach",
@@ -205,6 +206,7 @@ class CrawlGait(CSpaceTransitions, Gait):
             "step_height": 0.0 if step_height is None else step_height,  # None: the robot's
             "swing_clearance": swing_clearance,
             "max_step_height": max_step_height,
+            "max_foot_tilt_rad": 0.0 if max_foot_tilt_rad is None else max_foot_tilt_rad,
             "height_window": height_window,
             "contact_height": contact_height,
             "height_span": 0.0 if height_span is None else height_span,  # None: the robot's
@@ -245,6 +247,11 @@ class CrawlGait(CSpaceTransitions, Gait):
         self.max_rotation_rate = float(max_rotation_rate)
         self.swing_clearance = float(swing_clearance)
         self.max_step_height = float(max_step_height)
+        # a foot normal to the ground tilts at most this: on a block's edge or corner the
+        # height map's gradient (59 deg at a corner of a 0.23 m block) is no surface a sole
+        # can stand on, the foot rests on the edge, and a limb asked to turn its foot that
+        # far failed its IK for 100+ ticks (blocks seed 6). None: the report's, unbounded
+        self.max_foot_tilt = None if max_foot_tilt_rad is None else float(max_foot_tilt_rad)
         self.height_window = float(height_window)
         self.contact_height = float(contact_height)
         self.torso_height = torso_height
@@ -334,6 +341,11 @@ class CrawlGait(CSpaceTransitions, Gait):
         gx = maps.gradient.value_at(p[0], p[1], layer="x", outside=0.0)
         gy = maps.gradient.value_at(p[0], p[1], layer="y", outside=0.0)
         gx, gy = np.nan_to_num(gx), np.nan_to_num(gy)
+        if self.max_foot_tilt is not None:
+            slope = float(np.hypot(gx, gy))
+            limit = math.tan(self.max_foot_tilt)
+            if slope > limit:
+                gx, gy = gx * limit / slope, gy * limit / slope
         return foot_rotations(gx, gy, yaw, upright).as_quat()[0]
 
     def _lift(self, maps: TerrainMaps, p0, pf, apex: float, radius: float) -> float:

@@ -402,6 +402,11 @@ BEYOND_REPORT = (
         "false",
     ),
     ("the crawl's closed loop (an unclean step is re-planned)", "gait.max_replans=10", "0"),
+    (
+        "the crawl's foot tilt limit (a foot on a block's edge)",
+        "gait.max_foot_tilt_rad=0.6",
+        "null",
+    ),
 )
 
 

@@ -5,8 +5,11 @@ Hand-made footstep plans, so the gait is tested on its own (no body or step plan
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 import pytest
+from scipy.spatial.transform import Rotation
 
 from quadnav.collision.pybullet_backend import PybulletChecker
 from quadnav.gait.crawl import CrawlGait
@@ -128,3 +131,31 @@ def test_the_closed_loop_replans_further_back_when_a_stance_keeps_failing(
     from quadnav.gait.crawl import replan_start
 
     assert replan_start(shift_clean, failures, walked) == back
+
+
+@pytest.mark.parametrize(
+    "slope_deg, limit, tilt_deg",
+    [
+        (59.3, 0.6, math.degrees(0.6)),  # a block's corner: clipped to 34 deg
+        (59.3, None, 59.3),  # the report's: normal to whatever the map says
+        (10.0, 0.6, 10.0),  # a real slope: normal to it
+    ],
+)
+def test_a_foot_on_a_blocks_edge_is_not_turned_past_its_tilt_limit(slope_deg, limit, tilt_deg):
+    # at a 0.23 m block's corner the height map's gradient tilts 59 deg; a limb asked to turn
+    # its foot that far failed its IK for 100+ ticks (blocks seed 6)
+    from types import SimpleNamespace
+
+    from quadnav.maps.grid_map import GridMap
+
+    g = math.tan(math.radians(slope_deg)) / math.sqrt(2.0)
+    grad = GridMap.from_region((0, 0, 1, 1), 0.1, fill=0.0, layers=("x", "y"), name="gradient")
+    grad.data[..., 0], grad.data[..., 1] = g, -g
+    maps = SimpleNamespace(gradient=grad)
+    quat = CrawlGait(max_foot_tilt_rad=limit)._foot_quat(
+        maps, np.array([0.5, 0.5, 0.0]), 0.3, np.eye(3)
+    )
+    sole_normal = Rotation.from_quat(quat).apply([0.0, 0.0, 1.0])
+    assert math.degrees(math.acos(sole_normal[2])) == pytest.approx(tilt_deg, abs=1e-6)
+    # it still leans the way the ground falls
+    assert sole_normal[0] < 0 < sole_normal[1]
