@@ -359,7 +359,7 @@ class CrawlGait(CSpaceTransitions, Gait):
         ground = self._ground_max(maps, path, radius)
         return lift_clearance(p0, pf, apex, ground, self.swing_clearance, self.max_step_height)
 
-    def _served_xy(self, check, target, before, pf, leg, heading, base, radii, shrink, tilt):
+    def _served_xy(self, check, target, feet, pf, leg, heading, base, radii, shrink, tilt):
         """Where the torso goes for a step: the support region's centre (``target``), unless
         no torso height serves the step there with ``serve_slack`` to spare and one serves it
         better over the centre of the region the flat range circles leave (the step
@@ -368,7 +368,6 @@ class CrawlGait(CSpaceTransitions, Gait):
         edge serves a foot below it)."""
         if check is None:
             return target.xy
-        feet = before
         grad = plane_fit_moved(feet, pf[None], tilt)[1]
         li = np.array([leg - 1])
 
@@ -436,7 +435,7 @@ class CrawlGait(CSpaceTransitions, Gait):
         band = reach_band(robot)
         pose = self._pose(spec)
         clearance = self._scaled(self.body_clearance, BODY_CLEARANCE, spec)
-        uprights = upright_rotations(robot)
+        uprights, body = _torso_geometry(robot)
         # the range circles' vertical profile: the model's sampled one, unless the config
         # gives the ellipse's range (rotation.vertical_range), or the reach has none
         vertical = getattr(robot.reach, "vertical", None)
@@ -460,8 +459,6 @@ class CrawlGait(CSpaceTransitions, Gait):
                 for p, i in zip(points, limbs, strict=True)
             ]
             return Rotation.from_quat(np.asarray(quats)).as_matrix()
-
-        body = body_points(robot)
 
         def under(xy: np.ndarray, yaw: float) -> np.ndarray:
             """The terrain near each body point (the torso over ``xy`` at ``yaw``) + clearance."""
@@ -573,7 +570,7 @@ class CrawlGait(CSpaceTransitions, Gait):
         spec = robot.spec
         apex = self.step_height if self.step_height is not None else float(spec.step_height)
         q_nominal = np.asarray(robot.nominal_q(), dtype=np.float64)
-        uprights = upright_rotations(robot)
+        uprights = _torso_geometry(robot)[0]
         flags: list[str] = []
         track = Track()
         cspace_log: list[str] = []
@@ -916,6 +913,15 @@ def replan_start(shift_clean: bool, failures: int, walked: int) -> int:
     the swing) is the stance's fault, not the landing's: one step back. And each time the
     same step fails again (the new plans kept the stance that fails it), one further back."""
     return max(0, min((0 if shift_clean else 1) + failures - 1, walked - 1))
+
+
+def _torso_geometry(robot) -> tuple[np.ndarray, np.ndarray]:
+    """The feet's upright rotations and the body's underside points: the robot's reach
+    carries them (``TorsoReach``, sampled once per robot); a hand-made reach does not."""
+    torso = getattr(robot.reach, "torso", None)
+    if torso is not None:
+        return torso.uprights, torso.body
+    return upright_rotations(robot), body_points(robot)
 
 
 @dataclass(frozen=True)
