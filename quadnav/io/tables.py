@@ -401,6 +401,11 @@ BEYOND_REPORT = (
         "planner.steps.turn_limit=true",
         "false",
     ),
+    (
+        "step planner's stall inflation (a stalled search grows its heuristic's weight)",
+        "planner.steps.inflate_after=256",
+        "0",
+    ),
     ("the crawl's closed loop (an unclean step is re-planned)", "gait.max_replans=10", "0"),
     (
         "the crawl's foot tilt limit (a foot on a block's edge)",

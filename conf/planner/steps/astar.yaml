@@ -57,3 +57,8 @@ max_time_s: 5.0          # budget of one plan in CPU seconds (the same on a load
 expand_batch: 8          # once the search stalls (no progress along the path for 32 expansions), states popped (lowest f
                          # first) and expanded together: their successors are scored in one
                          # vectorised pass (1 = plain A*, one state at a time)
+inflate_after: 256       # once the search has made no progress along the path for this many expansions (a plateau of
+                         # f: a terrace's descent, a gap between blocks), the heuristic's weight grows by
+                         # inflate_factor, again after as many more, up to max_inflation (0 = plain A*, never)
+inflate_factor: 1.5      # (> 1)
+max_inflation: 4.0       # (>= 1)

@@ -80,6 +80,16 @@ Where the search departs from the report (each departure has a switch):
   f: a tight passage, a dead end to back out of), the loop pops up to ``expand_batch``
   states of lowest f and expands them together, so the array work of scoring their
   successors is done in one pass instead of one per state (~2.5x less per state at 8).
+- **Inflation** (new; ``inflate_after: 0`` is plain A*): once the search has stalled for
+  ``inflate_after`` expansions, the heuristic's weight grows by ``inflate_factor`` (and again
+  after as many more, up to ``max_inflation``), and the open list is re-keyed. A descent
+  from a terrace or a gap between blocks is a plateau of f that plain A* fills state by
+  state: on the terrain suite's terraces it spent the 5 s budget at 5 of 10 seeds, and
+  found a plan at all 10 with the weight grown. A greedier search buys that with plan
+  cost: on the stalled searches of the terrain suite and the random trials, 0-32 % more
+  than plain A*'s plan where that one was found; wherever the search never stalls that
+  long, the plan is the same. The weight stays grown for the rest of the plan: lowering it
+  again would pull the search back into the plateau it left.
 - **Budgets**: ``max_expansions`` and ``max_time_s`` (CPU seconds of the search's thread,
   so a loaded machine gives the same answer) end the search with ``no_step_plan``.
 """
@@ -141,6 +151,9 @@ class AStarStepPlannerConfig:
     max_expansions: int = 20000
     max_time_s: float = 5.0
     expand_batch: int = 8
+    inflate_after: int = 256
+    inflate_factor: float = 1.5
+    max_inflation: float = 4.0
 
 
 STABILITY_POINTS = ("support_centroid", "torso")
@@ -209,6 +222,27 @@ class AStarStepPlanner(StepPlanner):
             "w_shift",
             isinstance(w, int | float) and not math.isnan(w) and w >= 0,
             "must be >= 0 (.inf forbids a move the crawl cannot shift the torso for, 0 allows it)",
+        )
+        need(
+            "inflate_factor",
+            isinstance(c.inflate_factor, int | float)
+            and math.isfinite(c.inflate_factor)
+            and c.inflate_factor > 1,
+            "must be > 1",
+        )
+        need(
+            "max_inflation",
+            isinstance(c.max_inflation, int | float)
+            and math.isfinite(c.max_inflation)
+            and c.max_inflation >= 1,
+            "must be >= 1 (1: the heuristic's weight never grows)",
+        )
+        need(
+            "inflate_after",
+            isinstance(c.inflate_after, int)
+            and not isinstance(c.inflate_after, bool)
+            and c.inflate_after >= 0,
+            "must be an integer >= 0 (0: never grow the heuristic's weight)",
         )
         for key in ("max_expansions", "expand_batch"):
             v = getattr(c, key)
@@ -375,6 +409,8 @@ class AStarStepPlanner(StepPlanner):
         closed: set[tuple[int, ...]] = set()
         expansions = 0
         progress_at = 0  # the expansion at which the search last got further along the path
+        # the heuristic's weight factor, and the expansion at which it last grew
+        inflation, inflated_at = 1.0, 0
         while heap:
             # pop the open state of lowest f; once the search has stalled (no progress along
             # the path for STALL_EXPANSIONS expansions: it is filling a plateau of f, where
@@ -382,6 +418,16 @@ class AStarStepPlanner(StepPlanner):
             # scored together. While it makes progress, the best child is usually the next
             # state, and a batch would mostly expand states plain A* never would
             stalled = expansions - progress_at >= STALL_EXPANSIONS
+            if (
+                c.inflate_after
+                and inflation < c.max_inflation
+                and expansions - max(progress_at, inflated_at) >= c.inflate_after
+            ):
+                # stalled for inflate_after expansions: grow the heuristic's weight, re-key
+                inflation = min(inflation * c.inflate_factor, c.max_inflation)
+                inflated_at = expansions
+                heap = [(g_of[n] + inflation * h, h, n) for _, h, n in heap]
+                heapq.heapify(heap)
             batch = c.expand_batch if stalled else 1
             nids: list[int] = []
             torsos = []
@@ -397,7 +443,7 @@ class AStarStepPlanner(StepPlanner):
                     and heuristic.goal_error(torso.x, torso.y, torso.yaw) < c.goal_threshold
                 ):
                     return self._result(
-                        nid, keys, parent, g_of, scatter, expansions, t0, base, rejected
+                        nid, keys, parent, g_of, scatter, expansions, t0, base, rejected, inflation
                     )
                 if expansions >= c.max_expansions:
                     raise fail(
@@ -452,7 +498,7 @@ class AStarStepPlanner(StepPlanner):
                 keys.append(k2)
                 parent.append(nids[b])
                 g_of.append(gi)
-                heapq.heappush(heap, (gi + hi, hi, len(keys) - 1))
+                heapq.heappush(heap, (gi + inflation * hi, hi, len(keys) - 1))
         raise fail(
             f"step search ran out of states after {expansions} expansions: "
             "the goal cannot be reached",
@@ -461,7 +507,7 @@ class AStarStepPlanner(StepPlanner):
 
     # ---- result -----------------------------------------------------------------------------
     def _result(
-        self, nid, keys, parent, g_of, scatter, expansions, t0, base, rejected
+        self, nid, keys, parent, g_of, scatter, expansions, t0, base, rejected, inflation
     ) -> FootstepPlan:
         total_cost = g_of[nid]
         chain = []
@@ -489,4 +535,5 @@ class AStarStepPlanner(StepPlanner):
             search_s=time.perf_counter() - t0,
             min_stability_margin_m=float(np.min(margin)),
             rejections=dict(rejected),
+            inflation=inflation,
         )

@@ -33,6 +33,9 @@ class FootstepPlan:
     min_stability_margin_m: float = float("nan")
     # candidate footholds the search turned down, per rule (the planner's own names)
     rejections: dict = field(default_factory=dict)
+    # the factor the search's heuristic weight had grown to when it found the plan (1: never
+    # stalled long enough to grow it: the plan is plain A*'s)
+    inflation: float = 1.0
 
     @property
     def n_steps(self) -> int:

@@ -211,6 +211,9 @@ def test_the_plan_is_deterministic(flat, robot, reach):
         ({"stability_point": "knee"}, "planner.steps.stability_point=knee"),
         ({"successor_radius": 0.0}, "planner.steps.successor_radius=0.0"),
         ({"w_shift": -1.0}, "planner.steps.w_shift=-1.0"),
+        ({"inflate_factor": 1.0}, "planner.steps.inflate_factor=1.0"),
+        ({"max_inflation": 0.5}, "planner.steps.max_inflation=0.5"),
+        ({"inflate_after": -1}, "planner.steps.inflate_after=-1"),
         ({"w_typo": 1.0}, "unknown parameter"),
     ],
 )
@@ -257,6 +260,25 @@ def test_the_local_cost_to_go_knows_the_costly_end(robot, reach):
     median = AStarStepPlanner(h_cost_to_go=False, max_expansions=1000, expand_batch=1)
     with pytest.raises(StageFailure):  # (> 4000 expansions: it spreads wide before x = 3)
         median.plan(maps, path, robot, reach, (0.0, 0.0, 0.0), goal)
+
+
+def test_a_stalled_search_grows_its_heuristic_weight_and_gets_through(robot, reach):
+    """The costly-end world with the whole path's median step cost in the heuristic (which
+    does not know that the last metre is dear): plain A* fills the plateau of f in front of
+    it and spends 3000 expansions there; with the stall inflation the heuristic's weight grows
+    1.5x every 256 stalled expansions, to 4x, and the search gets through, with a plan within
+    5 % of the cost of the informed search's (which never stalls, so never inflates)."""
+    maps, path, goal = costly_end_maps(), straight_path(), (4.0, 0.0, 0.0)
+    start = (0.0, 0.0, 0.0)
+    informed = AStarStepPlanner(expand_batch=1).plan(maps, path, robot, reach, start, goal)
+    assert informed.inflation == 1.0
+    params = {"h_cost_to_go": False, "max_expansions": 3000, "expand_batch": 1}
+    with pytest.raises(StageFailure, match="max_expansions"):
+        AStarStepPlanner(**params, inflate_after=0).plan(maps, path, robot, reach, start, goal)
+    grown = AStarStepPlanner(**params).plan(maps, path, robot, reach, start, goal)
+    assert grown.inflation == 4.0
+    assert grown.expansions < 3000
+    assert informed.cost <= grown.cost < 1.05 * informed.cost
 
 
 def test_a_foothold_straddling_a_block_edge_is_never_chosen():
