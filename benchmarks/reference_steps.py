@@ -159,6 +159,19 @@ class PlainStepModel(StepModel):
                     ax, ay = base_c[li]
                     ddx, ddy = cx - fx, cy - fy
                     yaw = math.atan2(t.k_sin + ax * ddy - ay * ddx, t.k_cos + ax * ddx + ay * ddy)
+                if self.clearance is not None:
+                    slope = gradient[0] * math.cos(yaw) + gradient[1] * math.sin(yaw)
+                    ok = self.clearance.ok(
+                        li,
+                        np.array([[cx, cy, cz]]),
+                        yaw,
+                        offsets[4:5],
+                        np.array([math.atan(slope)]),
+                    )
+                    if not ok[0]:
+                        rejected["limb_clearance"] += 1
+                        continue
+                if c.w_shift > 0:
                     three_d = self.vrange is not None
                     three = self._can_shift(feet, li, land, yaw, offsets, radius_r, three_d)
                     if three is None and self.pose is not None:
@@ -168,11 +181,6 @@ class PlainStepModel(StepModel):
                             rejected["torso_shift"] += 1
                             continue
                         penalty = c.w_shift
-                if self.clearance is not None:
-                    ok = self.clearance.ok(li, np.array([[cx, cy, cz]]), yaw, offsets[4:5])
-                    if not ok[0]:
-                        rejected["limb_clearance"] += 1
-                        continue
                 if self.pose is not None and (three is not None or flat is not None):
                     pose = (feet, li, land, yaw, gradient)
                     ok = three is not None and self._serves(*pose, three)

@@ -5,7 +5,7 @@ Three stages count why they turned something down, per run:
 - the body planner: ``body_rejections`` (``quadnav.planning.body.base.BODY_REJECTIONS``:
   region, unknown, cost, height_spread, reach, body_clearance, dead_end, budget), candidate
   torso states;
-- the step planner: ``step_rejections`` (height, kinematics, torso_shift, limb_clearance,
+- the step planner: ``step_rejections`` (height, kinematics, limb_clearance, torso_shift,
   torso_pose, banned), candidate footholds;
 - the crawl: ``tick_failures`` (ik, self_collision, env_collision, unstable), control ticks.
   A row that has no ``tick_failures`` gets it from its columns: ``ik_failures`` (ticks),

@@ -23,6 +23,14 @@ foot 0.35 m below the others with the torso well above it, and that foot's thigh
 high. So the field is sampled at several torso heights, one per ``LEVELS`` offset of the
 foot above the plane of the feet (the torso stands its nominal height above that plane),
 and the step planner reads the level nearest each foothold's own offset.
+
+And how the torso pitches: climbing a terrace the crawl tilts the torso nose-up by up to
+20 degrees towards the plane of its feet, and a rear limb's knee then drops forward, over
+its foot: on the terrain suite's terraces a rear shin stood 0.17 m above its foot 0.11 m
+ahead of it, where the level torso's field said 0.28 m, and cut 7 cm into the riser in
+front (seeds 5 and 7). So each level is sampled at several ``PITCHES`` too, the torso
+tilted along its heading and the feet on the plane it is parallel to, and the planner
+reads the pitch nearest that of the plane of the step's feet.
 """
 
 from __future__ import annotations
@@ -51,6 +59,9 @@ WIDE_ALONG, WIDE_ACROSS = 4.0 / 3.0, 1.5
 # the foot's offsets above (+) the plane of the feet the field is sampled at, as fractions
 # of the nominal torso height (robosimian: -0.26, -0.13, 0, +0.13, +0.26 m)
 LEVELS = (-0.4, -0.2, 0.0, 0.2, 0.4)
+# the torso's pitches along its heading the field is sampled at (radians, + nose up: the
+# feet's plane rises ahead), up to the gait's default rotation.max_tilt_rad
+PITCHES = (-0.35, -0.175, 0.0, 0.175, 0.35)
 # the field stops this fraction of the nominal height below the torso: higher up are the
 # shoulder and hip, which the torso's own clearance from the terrain covers
 BELOW_TORSO = 0.15
@@ -58,19 +69,21 @@ BELOW_TORSO = 0.15
 
 @dataclass(frozen=True, eq=False)
 class LimbUnderside:
-    """Per limb (index 0..3) and level, the lowest points of its links in stance.
+    """Per limb (index 0..3), level and pitch, the lowest points of its links in stance.
 
     ``levels (L,)``: the foot's offset above the plane of the feet, metres, each a torso
-    height over the foot; ``xy[i][l] (k, 2)``: horizontal offsets from the foot, in the
-    torso's heading frame; ``z[i][l] (k,)``: the height of the lowest link surface over
-    that offset, above the ground the foot stands on. Heights start at ``min_height``:
+    height over the foot; ``pitches (P,)``: the torso's pitch along its heading (radians,
+    + nose up); ``xy[i][l][p] (k, 2)``: horizontal offsets from the foot, in the torso's
+    heading frame; ``z[i][l][p] (k,)``: the height of the lowest link surface over that
+    offset, above the ground the foot stands on. Heights start at ``min_height``:
     below it sit the ankle and the foot's own sphere, which the cost map's edge keep-out
     already keeps off faces.
     """
 
     levels: np.ndarray
-    xy: tuple[tuple[np.ndarray, ...], ...]
-    z: tuple[tuple[np.ndarray, ...], ...]
+    pitches: np.ndarray
+    xy: tuple[tuple[tuple[np.ndarray, ...], ...], ...]
+    z: tuple[tuple[tuple[np.ndarray, ...], ...], ...]
     min_height: float
 
     def level_of(self, offset: np.ndarray) -> np.ndarray:
@@ -78,10 +91,18 @@ class LimbUnderside:
         offset = np.asarray(offset, dtype=np.float64)
         return np.abs(offset[:, None] - self.levels[None, :]).argmin(axis=1)
 
-    def world_points(self, limb_index: int, level: int, foot: np.ndarray, yaw: np.ndarray):
-        """Where limb ``limb_index``'s underside at ``level`` lies for feet ``foot (n, 3)``
-        (ground points) at headings ``yaw (n,)``: ``xy (n, k, 2)`` and ``z (n, k)``."""
-        u, h = self.xy[limb_index][level], self.z[limb_index][level]
+    def pitch_of(self, pitch: np.ndarray) -> np.ndarray:
+        """The index of the pitch nearest each torso pitch ``(n,)`` (radians, + nose up)."""
+        pitch = np.asarray(pitch, dtype=np.float64)
+        return np.abs(pitch[:, None] - self.pitches[None, :]).argmin(axis=1)
+
+    def world_points(
+        self, limb_index: int, level: int, pitch: int, foot: np.ndarray, yaw: np.ndarray
+    ):
+        """Where limb ``limb_index``'s underside at ``level`` and ``pitch`` (indices) lies
+        for feet ``foot (n, 3)`` (ground points) at headings ``yaw (n,)``: ``xy (n, k, 2)``
+        and ``z (n, k)``."""
+        u, h = self.xy[limb_index][level][pitch], self.z[limb_index][level][pitch]
         c, s = np.cos(yaw)[:, None], np.sin(yaw)[:, None]
         x = foot[:, 0, None] + c * u[None, :, 0] - s * u[None, :, 1]
         y = foot[:, 1, None] + s * u[None, :, 0] + c * u[None, :, 1]
@@ -121,12 +142,10 @@ def _lowest_per_square(pts: np.ndarray, spacing: float) -> tuple[np.ndarray, np.
 def limb_underside(model: RobotModel, spacing: float = SPACING) -> LimbUnderside:
     """Sample every limb's underside (see the module docstring); some IK solves and FKs."""
     spec = model.spec
-    base = np.asarray(spec.base_state, dtype=np.float64)
     dl = float(spec.step_length)
     h0 = float(spec.nominal_height)
     offsets = np.array([(a * dl, b * dl) for a in ALONG for b in ACROSS])
     wide = offsets * np.array([WIDE_ALONG, WIDE_ACROSS])
-    upper = UPPER * h0
     # the points of every limb link's shapes, in their link frames (the foot left out)
     feet = {int(i) for i in model.foot_index}
     # each link's limb index 0..3 (-1: the torso and what is fixed to it)
@@ -143,34 +162,52 @@ def limb_underside(model: RobotModel, spacing: float = SPACING) -> LimbUnderside
         local[k] = np.concatenate(pts)
     min_height = 2.0 * float(spec.foot_radius)
     levels = np.array(LEVELS) * h0
-    xy_out: list[list[np.ndarray]] = [[] for _ in range(4)]
-    z_out: list[list[np.ndarray]] = [[] for _ in range(4)]
+    pitches = np.array(PITCHES)
+    # fields[l][p][li]: limb li's (xy, z) at level l and pitch p
+    fields = [
+        [_field(model, local, limb_of, offsets, wide, lv, pitch, spacing) for pitch in pitches]
+        for lv in levels
+    ]
+    xy = tuple(tuple(tuple(f[li][0] for f in per) for per in fields) for li in range(4))
+    z = tuple(tuple(tuple(f[li][1] for f in per) for per in fields) for li in range(4))
+    return LimbUnderside(levels, pitches, xy, z, min_height)
+
+
+def _field(model, local, limb_of, offsets, wide, level, pitch, spacing):
+    """Each limb's lowest points ``[(xy, z)] * 4`` with the foot ``level`` above the plane of
+    the feet and the torso pitched ``pitch`` (+ nose up) along its heading, parallel to
+    that plane (the feet on it, the torso its nominal height less ``level`` above it)."""
+    spec = model.spec
+    base = np.asarray(spec.base_state, dtype=np.float64)
+    h0 = float(spec.nominal_height)
+    min_height = 2.0 * float(spec.foot_radius)
+    height = h0 - level  # a foot `level` above the plane: the torso that much nearer it
+    # nose up by `pitch`: a rotation about the torso's y axis by -pitch
+    torso = np.array([0.0, 0.0, height, 0.0, -np.sin(pitch / 2.0), 0.0, np.cos(pitch / 2.0)])
+    rel: list[list[np.ndarray]] = [[] for _ in range(4)]
     q_seed = model.nominal_q()
-    for level in levels:
-        height = h0 - level  # a foot `level` above the plane: the torso that much nearer it
-        torso = np.array([0.0, 0.0, height, 0.0, 0.0, 0.0, 1.0])
-        rel: list[list[np.ndarray]] = [[] for _ in range(4)]
-        for postures, lowest in ((offsets, min_height), (wide, upper)):
-            for off in postures:
-                targets = np.column_stack([base + off, np.zeros(4)])
-                result = model.ik(torso, targets, seed=q_seed)
-                if not result.ok:  # beyond this robot's reach: its stance never goes there
+    for postures, lowest in ((offsets, min_height), (wide, UPPER * h0)):
+        for off in postures:
+            xy = base + off
+            targets = np.column_stack([xy, xy[:, 0] * np.tan(pitch)])  # on the tilted plane
+            result = model.ik(torso, targets, seed=q_seed)
+            # per limb: a limb that reaches its foot counts even where another does not (a
+            # pitched torso's rear limbs reach where its front ones cannot)
+            error = np.linalg.norm(model.foot_positions(torso, result.q) - targets, axis=1)
+            reached = error < model.settings.tolerance
+            mats = model.link_matrices(torso, result.q)
+            for k, pts in local.items():
+                li = limb_of[k]
+                if not reached[li]:  # beyond this limb's reach: its stance never goes there
                     continue
-                mats = model.link_matrices(torso, result.q)
-                for k, pts in local.items():
-                    li = limb_of[k]
-                    p = pts @ mats[k, :3, :3].T + mats[k, :3, 3] - targets[li]
-                    rel[li].append(p[p[:, 2] >= lowest])
-        top = height - BELOW_TORSO * h0
-        for li in range(4):
-            pts = np.concatenate(rel[li]) if rel[li] else np.zeros((0, 3))
-            pts = pts[(pts[:, 2] >= min_height) & (pts[:, 2] <= top)]
-            xy, z = _lowest_per_square(pts, spacing)
-            xy_out[li].append(xy)
-            z_out[li].append(z)
-    return LimbUnderside(
-        levels,
-        tuple(tuple(x) for x in xy_out),
-        tuple(tuple(z) for z in z_out),
-        min_height,
-    )
+                p = pts @ mats[k, :3, :3].T + mats[k, :3, 3] - targets[li]
+                rel[li].append(p[p[:, 2] >= lowest])
+    # the torso stands `height` above the plane at every foot's x as at its own centre
+    # (both on the plane's slope), so the cut-off below it is the same for each limb
+    top = height - BELOW_TORSO * h0
+    out = []
+    for li in range(4):
+        pts = np.concatenate(rel[li]) if rel[li] else np.zeros((0, 3))
+        pts = pts[(pts[:, 2] >= min_height) & (pts[:, 2] <= top)]
+        out.append(_lowest_per_square(pts, spacing))
+    return out

@@ -3,7 +3,9 @@ that will stand on it.
 
 The limb's shape in stance is ``robot.limb_underside.LimbUnderside``: heights of its lowest
 link surfaces over offsets from the foot, in the heading frame, at the level nearest the
-foot's height above the plane of the feet (how high the torso stands over it). For a
+foot's height above the plane of the feet (how high the torso stands over it) and the pitch
+nearest the torso's (the plane of the feet's slope along the heading, clipped to the tilt
+the gait allows). For a
 foothold at ground point ``p`` and heading ``yaw``, every point ``(u, h)`` must clear the terrain at
 ``p + R(yaw) u`` by ``margin``: ``terrain < p_z + h - margin``. The terrain is read from the
 height map max-filtered over one cell each way, so a point between cell centres cannot slip
@@ -43,7 +45,13 @@ class LimbClearance:
         # point-by-point check; one ring over the whole reach let almost nothing pass on a
         # 15-degree hill (0.09 m of rise 0.35 m out, under a shin 0.1 m up at the foot)
         reach = max(
-            (float(np.abs(u).max()) for per_level in underside.xy for u in per_level if len(u)),
+            (
+                float(np.abs(u).max())
+                for per_limb in underside.xy
+                for per_level in per_limb
+                for u in per_level
+                if len(u)
+            ),
             default=0.0,
         )
         self.rings = np.array(RINGS) * reach * np.sqrt(2.0)  # the square's corners too
@@ -59,17 +67,19 @@ class LimbClearance:
                 rise = maximum_filter(h, size=2 * k + 1, mode="nearest") - low
             rises.append(np.where(np.isfinite(rise), rise, np.inf))
         inner = np.concatenate([[0.0], self.rings[:-1]])
-        # passed[limb, level]: the cells where a foot of that limb at that level passes every
-        # ring (one lookup per foothold in the search's inner loop)
-        self.passed = np.ones((4, len(underside.levels), *h.shape), dtype=bool)
-        for li, (xy_l, z_l) in enumerate(zip(underside.xy, underside.z, strict=True)):
-            for lv, (xy, z) in enumerate(zip(xy_l, z_l, strict=True)):
-                d = np.hypot(xy[:, 0], xy[:, 1]) if len(z) else np.zeros(0)
-                for a, b, rise in zip(inner, self.rings, rises, strict=True):
-                    ring = (d > a) & (d <= b)
-                    if ring.any():
-                        self.passed[li, lv] &= rise < float(z[ring].min()) - self.margin
+        # passed[limb, level, pitch]: the cells where a foot of that limb at that level and
+        # pitch passes every ring (one lookup per foothold in the search's inner loop)
+        shape = (4, len(underside.levels), len(underside.pitches))
+        self.passed = np.ones((*shape, *h.shape), dtype=bool)
+        for li, lv, pi in np.ndindex(shape):
+            xy, z = underside.xy[li][lv][pi], underside.z[li][lv][pi]
+            d = np.hypot(xy[:, 0], xy[:, 1]) if len(z) else np.zeros(0)
+            for a, b, rise in zip(inner, self.rings, rises, strict=True):
+                ring = (d > a) & (d <= b)
+                if ring.any():
+                    self.passed[li, lv, pi] &= rise < float(z[ring].min()) - self.margin
         self.default_level = int(underside.level_of(np.zeros(1))[0])
+        self.default_pitch = int(underside.pitch_of(np.zeros(1))[0])
 
     def _cells(self, xy: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         # GridMap.world_to_cell's rounding, but clipped where it raises: a limb near the
@@ -85,30 +95,38 @@ class LimbClearance:
         feet: np.ndarray,
         yaw: np.ndarray,
         offset: np.ndarray | None = None,
+        pitch: np.ndarray | None = None,
     ) -> np.ndarray:
         """``(n,)`` True where limb ``limb_index`` (0..3, or one per foot ``(n,)``) standing
         on ground points ``feet (n, 3)`` at headings ``yaw (n,)`` clears the terrain;
         ``offset (n,)``: each foot's height above the plane of the feet (m; None: 0, on the
-        plane)."""
+        plane); ``pitch (n,)``: the torso's pitch along the heading (rad, + nose up; None:
+        level)."""
         feet = np.asarray(feet, dtype=np.float64)
         n = len(feet)
         limbs = np.broadcast_to(np.asarray(limb_index, dtype=np.int64), (n,))
         levels = (
             self.under.level_of(offset) if offset is not None else np.full(n, self.default_level)
         )
+        pitches = (
+            self.under.pitch_of(pitch) if pitch is not None else np.full(n, self.default_pitch)
+        )
         iy, ix = self._cells(feet[:, :2])
-        out = self.passed[limbs, levels, iy, ix]
+        out = self.passed[limbs, levels, pitches, iy, ix]
         if out.all():
             return out
         yaw = np.broadcast_to(np.asarray(yaw, dtype=np.float64), (n,))
-        # the rest point by point, one (limb, level) underside at a time
+        # the rest point by point, one (limb, level, pitch) underside at a time
         todo = ~out
-        for limb, level in set(zip(limbs[todo].tolist(), levels[todo].tolist(), strict=True)):
-            near = todo & (limbs == limb) & (levels == level)
-            if len(self.under.z[limb][level]) == 0:
+        fields = zip(
+            limbs[todo].tolist(), levels[todo].tolist(), pitches[todo].tolist(), strict=True
+        )
+        for limb, level, pi in set(fields):
+            near = todo & (limbs == limb) & (levels == level) & (pitches == pi)
+            if len(self.under.z[limb][level][pi]) == 0:
                 out[near] = True
                 continue
-            xy, z = self.under.world_points(limb, level, feet[near], yaw[near])
+            xy, z = self.under.world_points(limb, level, pi, feet[near], yaw[near])
             py, px = self._cells(xy)
             out[near] = np.all(self.top[py, px] < z - self.margin, axis=1)
         return out

@@ -12,10 +12,10 @@ arithmetic, was the cost of scoring one state at a time). For each state:
 2. the candidates: the scatter list's footholds within the limb's successor radius of it,
    within ``max_height_diff_m`` of the terrain under it;
 3. the rules, in order, each counting what it refuses (``REJECTIONS``):
-   State-Is-Kinematically-Valid (``validity.move_is_valid``); the torso shift
-   (``validity.torso_can_shift``: some point of the staying feet's triangle, shrunk by the
-   robot's support margin, in all five range circles at the heading the gait will take,
-   with 3-D reach); the limb clearance (``limb_clearance.LimbClearance``); the torso pose
+   State-Is-Kinematically-Valid (``validity.move_is_valid``); the limb clearance
+   (``limb_clearance.LimbClearance``); the torso shift (``validity.torso_can_shift``: some
+   point of the staying feet's triangle, shrunk by the robot's support margin, in all five
+   range circles at the heading the gait will take, with 3-D reach); the torso pose
    (``pose_check.PoseCheck``: some torso height over the shift region's centre serves the
    step's limbs and clears the body; where the 3-D circles refused, the flat circles'
    centre is tried); the closed loop's banned moves (the planner's loop checks those);
@@ -48,10 +48,10 @@ from quadnav.planning.steps.validity import (
 from quadnav.robot.spec import Reach, RobotSpec
 
 # why a candidate foothold was turned down: beyond max_height_diff_m of the terrain under the
-# desired foothold; State-Is-Kinematically-Valid; no torso shift serves it; the limb standing
-# there would touch the terrain; no torso height serves the step (pose_check); a move the
-# closed loop banned
-REJECTIONS = ("height", "kinematics", "torso_shift", "limb_clearance", "torso_pose", "banned")
+# desired foothold; State-Is-Kinematically-Valid; the limb standing there would touch the
+# terrain; no torso shift serves it; no torso height serves the step (pose_check); a move the
+# closed loop banned (in the order the rules run)
+REJECTIONS = ("height", "kinematics", "limb_clearance", "torso_shift", "torso_pose", "banned")
 # sign with which each foot enters v = (FL - BL) + (FR - BR) (the torso yaw's vector)
 _YAW_SIGN = np.array([1.0, 1.0, -1.0, -1.0])
 
@@ -310,6 +310,17 @@ class StepModel:
             k_sin = np.array([t.k_sin for t in torsos])[row]
             k_cos = np.array([t.k_cos for t in torsos])[row]
             r.yaw = np.arctan2(k_sin + ax * ddy - ay * ddx, k_cos + ax * ddx + ay * ddy)
+        if self.clearance is not None:
+            # the limb standing there must clear the faces around it (its shin leans out),
+            # with the torso pitched along the clipped plane of the feet's slope. Before the
+            # torso shift: it is the cheaper test of the two, and turns down as many
+            slope = r.gradient[:, 0] * np.cos(r.yaw) + r.gradient[:, 1] * np.sin(r.yaw)
+            ok = self.clearance.ok(r.li, self.xyz[r.cand], r.yaw, r.offsets[:, 4], np.arctan(slope))
+            rejected["limb_clearance"] += len(r) - int(ok.sum())
+            r.keep(ok)
+            if not len(r):
+                return out
+        if c.w_shift > 0:
             shift = _Shift(
                 self, feet_xy, feet_xyz, legs, self._triangle_samples(feet_idx, legs - 1)
             )
@@ -330,11 +341,6 @@ class StepModel:
                 r.keep(ok)
             else:
                 r.penalty = np.where(ok, 0.0, c.w_shift)
-        if self.clearance is not None and len(r):
-            # the limb standing there must clear the faces around it (its shin leans out)
-            ok = self.clearance.ok(r.li, self.xyz[r.cand], r.yaw, r.offsets[:, 4])
-            rejected["limb_clearance"] += len(r) - int(ok.sum())
-            r.keep(ok)
         if self.pose is not None and len(r):
             ok = self._pose_ok(r, feet_xyz, shift)
             rejected["torso_pose"] += len(r) - int(ok.sum())
