@@ -82,7 +82,8 @@ def compute_reach(model: RobotModel) -> Reach:
                 tmp.replace(path)
             except OSError as exc:  # a read-only home must not stop a run
                 log.warning("could not cache reach in %s: %s", path, exc)
-    # not on disk: a tenth of a second to sample, and new code reads it as it samples it
+    # not on disk: new code reads them as it samples them (the underside: 25 fields of 18
+    # postures, 2-3 s for robosimian; the torso band has its own disk cache)
     reach = replace(reach, underside=limb_underside(model), torso=torso_reach(model))
     _MEMORY[key] = reach
     return reach

@@ -33,7 +33,10 @@ Where the search departs from the report (each departure has a switch):
   ``world=fractal seed=1``, 0 with it). A finite ``w_shift`` makes such a move cost that
   much instead of forbidding it.
 - **Limb clearance** (new; ``limb_clearance_m: null`` turns it off): the limb standing on a
-  foothold must clear the terrain around it (``limb_clearance.py``).
+  foothold must clear the terrain around it (``limb_clearance.py``), at the torso height and
+  pitch the plane of the step's feet gives it (a rear knee drops over its foot as the torso
+  pitches up a terrace). It runs before the torso shift: the cheaper test, it turns down as
+  many candidates (the plan is the same in either order).
 - **Torso pose** (new; ``pose_check: false`` turns it off): some torso height must serve
   the step the way the gait will ask (``pose_check.PoseCheck``): over the centre of the
   shift region, tilted to the plane of the feet, every limb of the step's waypoint inside
