@@ -88,7 +88,8 @@ Where the search departs from the report (each departure has a switch):
   after as many more, up to ``max_inflation``), and the open list is re-keyed. A descent
   from a terrace or a gap between blocks is a plateau of f that plain A* fills state by
   state: on the terrain suite's terraces it spent the 5 s budget at 5 of 10 seeds, and
-  found a plan at all 10 with the weight grown. A greedier search buys that with plan
+  found a plan at all 10 with the weight grown (9 once the limb clearance learnt the
+  torso's pitch, which turns more footholds down there). A greedier search buys that with plan
   cost: on the stalled searches of the terrain suite and the random trials, 0-32 % more
   than plain A*'s plan where that one was found; wherever the search never stalls that
   long, the plan is the same. The weight stays grown for the rest of the plan: lowering it

@@ -5,11 +5,10 @@ The limb's shape in stance is ``robot.limb_underside.LimbUnderside``: heights of
 link surfaces over offsets from the foot, in the heading frame, at the level nearest the
 foot's height above the plane of the feet (how high the torso stands over it) and the pitch
 nearest the torso's (the plane of the feet's slope along the heading, clipped to the tilt
-the gait allows). For a
-foothold at ground point ``p`` and heading ``yaw``, every point ``(u, h)`` must clear the terrain at
-``p + R(yaw) u`` by ``margin``: ``terrain < p_z + h - margin``. The terrain is read from the
-height map max-filtered over one cell each way, so a point between cell centres cannot slip
-past a face.
+the gait allows). For a foothold at ground point ``p`` and heading ``yaw``, every point
+``(u, h)`` must clear the terrain at ``p + R(yaw) u`` by ``margin``:
+``terrain < p_z + h - margin``. The terrain is read from the height map max-filtered over
+one cell each way, so a point between cell centres cannot slip past a face.
 
 Most footholds are nowhere near a face: the terrain around them rises less than the
 underside above it. A few lookups in precomputed "rise" maps (the highest terrain within a
