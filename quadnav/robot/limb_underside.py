@@ -96,6 +96,40 @@ class LimbUnderside:
         pitch = np.asarray(pitch, dtype=np.float64)
         return np.abs(pitch[:, None] - self.pitches[None, :]).argmin(axis=1)
 
+    def to_arrays(self) -> dict[str, np.ndarray]:
+        """Flat arrays for ``np.savez`` (``from_arrays`` reads them back)."""
+        shape = (len(self.z), len(self.levels), len(self.pitches))
+        fields = [(self.xy[i][l][p], self.z[i][l][p]) for i, l, p in np.ndindex(shape)]
+        return {
+            "levels": self.levels,
+            "pitches": self.pitches,
+            "counts": np.array([len(z) for _, z in fields], dtype=np.int64).reshape(shape),
+            "xy": np.concatenate([xy.reshape(-1, 2) for xy, _ in fields]),
+            "z": np.concatenate([z for _, z in fields]),
+            "min_height": np.array(self.min_height),
+        }
+
+    @classmethod
+    def from_arrays(cls, data) -> LimbUnderside:
+        counts = np.asarray(data["counts"], dtype=np.int64)
+        xy, z = np.asarray(data["xy"], dtype=np.float64), np.asarray(data["z"], dtype=np.float64)
+        if counts.ndim != 3 or counts.sum() != len(z) or xy.shape != (len(z), 2):
+            raise ValueError("the underside's arrays do not match their counts")
+        ends = np.cumsum(counts.ravel())
+        parts = np.split(np.arange(len(z)), ends[:-1])
+        it = iter(parts)
+        grid = [
+            [[next(it) for _ in range(counts.shape[2])] for _ in range(counts.shape[1])]
+            for _ in range(counts.shape[0])
+        ]
+        return cls(
+            np.asarray(data["levels"], dtype=np.float64),
+            np.asarray(data["pitches"], dtype=np.float64),
+            tuple(tuple(tuple(xy[k] for k in per) for per in limb) for limb in grid),
+            tuple(tuple(tuple(z[k] for k in per) for per in limb) for limb in grid),
+            float(data["min_height"]),
+        )
+
     def world_points(
         self, limb_index: int, level: int, pitch: int, foot: np.ndarray, yaw: np.ndarray
     ):

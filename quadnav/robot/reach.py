@@ -23,6 +23,8 @@ spec and URDF text and ``VERSION``), so a sweep samples each robot once.
 from __future__ import annotations
 
 import logging
+import os
+import zipfile
 from dataclasses import replace
 from pathlib import Path
 from typing import TYPE_CHECKING
@@ -30,7 +32,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 from scipy.spatial.distance import cdist
 
-from quadnav.robot.limb_underside import limb_underside
+from quadnav.robot.limb_underside import LimbUnderside, limb_underside
 from quadnav.robot.reach_model import VerticalReach
 from quadnav.robot.spec import Reach
 from quadnav.robot.torso_reach import torso_reach
@@ -41,6 +43,7 @@ if TYPE_CHECKING:
 log = logging.getLogger(__name__)
 
 VERSION = 4  # bump when the sampling changes, to invalidate cached files
+UNDERSIDE_VERSION = 1  # the same, for the limbs' undersides (limb_underside.py)
 N_DIRECTIONS = 24
 STEP = 0.02  # metres between samples along a direction
 CHUNK = 5  # samples per direction solved in one batch
@@ -82,11 +85,36 @@ def compute_reach(model: RobotModel) -> Reach:
                 tmp.replace(path)
             except OSError as exc:  # a read-only home must not stop a run
                 log.warning("could not cache reach in %s: %s", path, exc)
-    # not on disk: new code reads them as it samples them (the underside: 25 fields of 18
-    # postures, 2-3 s for robosimian; the torso band has its own disk cache)
-    reach = replace(reach, underside=limb_underside(model), torso=torso_reach(model))
+    # the underside is a file of its own (its sampling changes more often than the reach's);
+    # the torso band has its own disk cache
+    underside = _underside(
+        model, path.with_name(f"{key}-underside-v{UNDERSIDE_VERSION}.npz") if path else None
+    )
+    reach = replace(reach, underside=underside, torso=torso_reach(model))
     _MEMORY[key] = reach
     return reach
+
+
+def _underside(model: RobotModel, path: Path | None) -> LimbUnderside:
+    """The model's LimbUnderside from ``path``, or sampled (25 fields of 18 postures: 2-3 s
+    for robosimian, once per process without the file: every worker of a sweep) and
+    written there. An unreadable file is sampled again, never trusted."""
+    if path is not None and path.exists():
+        try:
+            with np.load(path) as data:
+                return LimbUnderside.from_arrays(data)
+        except (OSError, KeyError, ValueError, EOFError, zipfile.BadZipFile) as exc:
+            log.warning("ignoring unreadable underside cache %s: %s", path, exc)
+    underside = limb_underside(model)
+    if path is not None:
+        try:
+            path.parent.mkdir(parents=True, exist_ok=True)
+            tmp = path.with_suffix(f".{os.getpid()}.tmp.npz")  # a sweep's workers race here
+            np.savez(tmp, **underside.to_arrays())
+            tmp.replace(path)
+        except OSError as exc:  # a read-only home must not stop a run
+            log.warning("could not cache the underside in %s: %s", path, exc)
+    return underside
 
 
 def _load(path: Path) -> Reach | None:
@@ -99,7 +127,7 @@ def _load(path: Path) -> Reach | None:
                 {"directional": data["directional"], "cached": str(path)},
                 vertical=VerticalReach(data["vertical_dz"], data["vertical_ratio"]),
             )
-    except (OSError, KeyError, ValueError) as exc:
+    except (OSError, KeyError, ValueError, EOFError, zipfile.BadZipFile) as exc:
         log.warning("ignoring unreadable reach cache %s: %s", path, exc)
         return None
 

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import numpy as np
+import pytest
 
 from quadnav.robot import reach as reach_module
 from quadnav.robot.model import RobotModel
@@ -25,6 +26,16 @@ def test_reach_values_make_sense(models, tmp_path):
 def test_robosimian_reach_covers_a_step(models):
     r = models("robosimian").reach
     assert np.all(r.foot_radius >= 0.175)  # the report's step dL
+
+
+def test_a_truncated_reach_file_is_sampled_again(tmp_path):
+    reach_module._MEMORY.clear()  # not from memory: from the file written here
+    first = RobotModel("a1", reach_cache_dir=str(tmp_path)).reach
+    (cached,) = [p for p in tmp_path.glob("a1-*.npz") if "underside" not in p.name]
+    cached.write_bytes(cached.read_bytes()[:100])
+    reach_module._MEMORY.clear()
+    again = RobotModel("a1", reach_cache_dir=str(tmp_path)).reach
+    np.testing.assert_array_equal(again.pair_distance, first.pair_distance)
 
 
 def test_reach_is_cached_on_disk(tmp_path, monkeypatch):
@@ -69,3 +80,29 @@ def test_the_vertical_profile_is_what_the_limbs_reach(models):
     out = effective_range_radius(r.range_radius, np.full(4, dz), prof)
     np.testing.assert_allclose(out, r.range_radius * prof.ratio[k])
     assert np.all(effective_range_radius(r.range_radius, np.full(4, dz), 0.25) == 0)
+
+
+def test_the_underside_is_cached_on_disk_and_a_corrupt_file_is_sampled_again(tmp_path, monkeypatch):
+    reach_module._MEMORY.clear()  # not from memory: from the file written here
+    first = RobotModel("a1", reach_cache_dir=str(tmp_path)).reach.underside
+    (cached,) = tmp_path.glob("a1-*-underside-v*.npz")
+    reach_module._MEMORY.clear()
+    monkeypatch.setattr(
+        reach_module, "limb_underside", lambda model: (_ for _ in ()).throw(AssertionError)
+    )
+    second = RobotModel("a1", reach_cache_dir=str(tmp_path)).reach.underside
+    np.testing.assert_array_equal(second.levels, first.levels)
+    np.testing.assert_array_equal(second.pitches, first.pitches)
+    for i, l, p in np.ndindex(4, len(first.levels), len(first.pitches)):
+        np.testing.assert_array_equal(second.xy[i][l][p], first.xy[i][l][p])
+        np.testing.assert_array_equal(second.z[i][l][p], first.z[i][l][p])
+    assert second.min_height == first.min_height
+    # a truncated file is not trusted: the underside is sampled again (here: refused)
+    cached.write_bytes(cached.read_bytes()[:100])
+    reach_module._MEMORY.clear()
+    with pytest.raises(AssertionError):
+        _ = RobotModel("a1", reach_cache_dir=str(tmp_path)).reach
+    monkeypatch.undo()
+    reach_module._MEMORY.clear()
+    third = RobotModel("a1", reach_cache_dir=str(tmp_path)).reach.underside
+    np.testing.assert_array_equal(third.z[0][2][2], first.z[0][2][2])
