@@ -115,18 +115,21 @@ class LimbUnderside:
         xy, z = np.asarray(data["xy"], dtype=np.float64), np.asarray(data["z"], dtype=np.float64)
         if counts.ndim != 3 or counts.sum() != len(z) or xy.shape != (len(z), 2):
             raise ValueError("the underside's arrays do not match their counts")
-        ends = np.cumsum(counts.ravel())
-        parts = np.split(np.arange(len(z)), ends[:-1])
-        it = iter(parts)
-        grid = [
-            [[next(it) for _ in range(counts.shape[2])] for _ in range(counts.shape[1])]
-            for _ in range(counts.shape[0])
-        ]
+        cut = np.cumsum(counts.ravel())[:-1]
+        xys, zs = iter(np.split(xy, cut)), iter(np.split(z, cut))
+        limbs, levels, pitches = counts.shape
+
+        def nest(parts):  # flat in (limb, level, pitch) order, as to_arrays wrote them
+            return tuple(
+                tuple(tuple(next(parts) for _ in range(pitches)) for _ in range(levels))
+                for _ in range(limbs)
+            )
+
         return cls(
             np.asarray(data["levels"], dtype=np.float64),
             np.asarray(data["pitches"], dtype=np.float64),
-            tuple(tuple(tuple(xy[k] for k in per) for per in limb) for limb in grid),
-            tuple(tuple(tuple(z[k] for k in per) for per in limb) for limb in grid),
+            nest(xys),
+            nest(zs),
             float(data["min_height"]),
         )
 

@@ -22,9 +22,6 @@ spec and URDF text and ``VERSION``), so a sweep samples each robot once.
 
 from __future__ import annotations
 
-import logging
-import os
-import zipfile
 from dataclasses import replace
 from pathlib import Path
 from typing import TYPE_CHECKING
@@ -33,6 +30,7 @@ import numpy as np
 from scipy.spatial.distance import cdist
 
 from quadnav.robot.limb_underside import LimbUnderside, limb_underside
+from quadnav.robot.npz_cache import read_npz, write_npz
 from quadnav.robot.reach_model import VerticalReach
 from quadnav.robot.spec import Reach
 from quadnav.robot.torso_reach import torso_reach
@@ -40,7 +38,6 @@ from quadnav.robot.torso_reach import torso_reach
 if TYPE_CHECKING:
     from quadnav.robot.model import RobotModel
 
-log = logging.getLogger(__name__)
 
 VERSION = 4  # bump when the sampling changes, to invalidate cached files
 UNDERSIDE_VERSION = 1  # the same, for the limbs' undersides (limb_underside.py)
@@ -66,25 +63,18 @@ def compute_reach(model: RobotModel) -> Reach:
     path = (
         Path(model.reach_cache_dir).expanduser() / f"{key}.npz" if model.reach_cache_dir else None
     )
-    reach = _load(path) if path is not None and path.exists() else None
+    reach = read_npz(path, lambda data: _parse(data, path), "reach")
     if reach is None:
         reach = sample_reach(model)
-        if path is not None:
-            try:
-                path.parent.mkdir(parents=True, exist_ok=True)
-                tmp = path.with_suffix(".tmp.npz")
-                np.savez(
-                    tmp,
-                    pair_distance=reach.pair_distance,
-                    foot_radius=reach.foot_radius,
-                    range_radius=reach.range_radius,
-                    directional=reach.extras["directional"],
-                    vertical_dz=reach.vertical.dz,
-                    vertical_ratio=reach.vertical.ratio,
-                )
-                tmp.replace(path)
-            except OSError as exc:  # a read-only home must not stop a run
-                log.warning("could not cache reach in %s: %s", path, exc)
+        arrays = {
+            "pair_distance": reach.pair_distance,
+            "foot_radius": reach.foot_radius,
+            "range_radius": reach.range_radius,
+            "directional": reach.extras["directional"],
+            "vertical_dz": reach.vertical.dz,
+            "vertical_ratio": reach.vertical.ratio,
+        }
+        write_npz(path, arrays, "reach")
     # the underside is a file of its own (its sampling changes more often than the reach's);
     # the torso band has its own disk cache
     underside = _underside(
@@ -99,37 +89,21 @@ def _underside(model: RobotModel, path: Path | None) -> LimbUnderside:
     """The model's LimbUnderside from ``path``, or sampled (25 fields of 18 postures: 2-3 s
     for robosimian, once per process without the file: every worker of a sweep) and
     written there. An unreadable file is sampled again, never trusted."""
-    if path is not None and path.exists():
-        try:
-            with np.load(path) as data:
-                return LimbUnderside.from_arrays(data)
-        except (OSError, KeyError, ValueError, EOFError, zipfile.BadZipFile) as exc:
-            log.warning("ignoring unreadable underside cache %s: %s", path, exc)
-    underside = limb_underside(model)
-    if path is not None:
-        try:
-            path.parent.mkdir(parents=True, exist_ok=True)
-            tmp = path.with_suffix(f".{os.getpid()}.tmp.npz")  # a sweep's workers race here
-            np.savez(tmp, **underside.to_arrays())
-            tmp.replace(path)
-        except OSError as exc:  # a read-only home must not stop a run
-            log.warning("could not cache the underside in %s: %s", path, exc)
+    underside = read_npz(path, LimbUnderside.from_arrays, "underside")
+    if underside is None:
+        underside = limb_underside(model)
+        write_npz(path, underside.to_arrays(), "underside")
     return underside
 
 
-def _load(path: Path) -> Reach | None:
-    try:
-        with np.load(path) as data:
-            return Reach(
-                data["pair_distance"],
-                data["foot_radius"],
-                data["range_radius"],
-                {"directional": data["directional"], "cached": str(path)},
-                vertical=VerticalReach(data["vertical_dz"], data["vertical_ratio"]),
-            )
-    except (OSError, KeyError, ValueError, EOFError, zipfile.BadZipFile) as exc:
-        log.warning("ignoring unreadable reach cache %s: %s", path, exc)
-        return None
+def _parse(data, path: Path) -> Reach:
+    return Reach(
+        data["pair_distance"],
+        data["foot_radius"],
+        data["range_radius"],
+        {"directional": data["directional"], "cached": str(path)},
+        vertical=VerticalReach(data["vertical_dz"], data["vertical_ratio"]),
+    )
 
 
 def _solve_grid(

@@ -21,17 +21,17 @@ to be in range. Two models fix that, both used by the gait and the step planner:
 
 from __future__ import annotations
 
-import logging
 from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import TYPE_CHECKING
 
 import numpy as np
 
+from quadnav.robot.npz_cache import read_npz, write_npz
+
 if TYPE_CHECKING:
     from quadnav.robot.model import RobotModel
 
-log = logging.getLogger(__name__)
 
 VERSION = 2  # bump when the sampling changes, to invalidate cached files
 N_AZIMUTH = 24  # directions around the hip (torso frame): every 15 degrees
@@ -173,25 +173,16 @@ def reach_band(model: RobotModel) -> ReachBand:
         return _MEMORY[key]
     cache = model.reach_cache_dir
     path = Path(cache).expanduser() / f"{key}.npz" if cache else None
-    band = None
-    if path is not None and path.exists():
-        try:
-            with np.load(path) as data:
-                values = {k: data[k] for k in ReachBand.__dataclass_fields__}
-            values["sole_offset"] = float(values["sole_offset"])
-            band = ReachBand(**values)
-        except (OSError, KeyError, ValueError) as exc:
-            log.warning("ignoring unreadable reach band cache %s: %s", path, exc)
+
+    def parse(data) -> ReachBand:
+        values = {k: data[k] for k in ReachBand.__dataclass_fields__}
+        values["sole_offset"] = float(values["sole_offset"])
+        return ReachBand(**values)
+
+    band = read_npz(path, parse, "reach band")
     if band is None:
         band = sample_band(model)
-        if path is not None:
-            try:
-                path.parent.mkdir(parents=True, exist_ok=True)
-                tmp = path.with_suffix(".tmp.npz")
-                np.savez(tmp, **{k: getattr(band, k) for k in band.__dataclass_fields__})
-                tmp.replace(path)
-            except OSError as exc:  # a read-only home must not stop a run
-                log.warning("could not cache reach band in %s: %s", path, exc)
+        write_npz(path, {k: getattr(band, k) for k in band.__dataclass_fields__}, "reach band")
     _MEMORY[key] = band
     return band
 
