@@ -11,9 +11,11 @@ The report's planner took about 3 s per world; the target here is under 100 ms.
 Extra arguments are config overrides (e.g. ``planner.steps.w_stability=0``).
 
 ``--reference`` also plans each world with ``reference_steps.PlainAStar`` (the same
-objective scored one candidate at a time in plain Python; the plans must be equal, and the
-benchmark stops if they are not) and ``expand_batch=1``, and prints CPU ms per expansion
-of each and the ratio.
+objective scored one candidate at a time in plain Python, every successor judged as it is
+scored; the plans must be equal, and the benchmark stops if they are not) and with
+``expand_batch=1 lazy_checks=false`` (the reference's order of work, vectorised), and
+prints CPU ms per expansion of each and the ratios: what the vectorised scoring buys, and
+what it and the lazy checks buy together.
 """
 
 from __future__ import annotations
@@ -111,16 +113,17 @@ def main() -> None:
 
 
 def reference(cfg, w, robot, maps, path, plan, cpu: float, repeat: int) -> None:
-    """CPU ms per expansion: quadnav (as configured, and one state per expansion) against
-    the plain reference; the three plans must be equal."""
+    """CPU ms per expansion: quadnav (as configured, and one state per expansion with
+    every successor judged, as the reference does) against the plain reference; the three
+    plans must be equal."""
     from benchmarks.reference_steps import PlainAStar
 
     params = {k: v for k, v in cfg.planner.steps.items() if k != "_target_"}
     params["max_time_s"] = 1e6  # the plain planner is slow: the expansion budget alone decides
-    one = AStarStepPlanner(**{**params, "expand_batch": 1})
+    one = AStarStepPlanner(**{**params, "expand_batch": 1, "lazy_checks": False})
     plain = PlainAStar(**params)
     times = {}
-    for name, planner in (("batch 1", one), ("plain", plain)):
+    for name, planner in (("eager", one), ("plain", plain)):
         best, got = math.inf, None
         for _ in range(max(1, repeat // 2)):
             c0 = time.thread_time()
@@ -128,15 +131,17 @@ def reference(cfg, w, robot, maps, path, plan, cpu: float, repeat: int) -> None:
             best = min(best, time.thread_time() - c0)
         times[name] = (best, got)
     _, ref = times["plain"]
-    _, b1 = times["batch 1"]
-    if not (np.array_equal(ref.indices, b1.indices) and math.isclose(ref.cost, b1.cost)):
-        raise SystemExit(f"{w.name}: the reference's plan differs from quadnav's")
+    _, b1 = times["eager"]
+    for got in (b1, plan):
+        if not (np.array_equal(ref.indices, got.indices) and math.isclose(ref.cost, got.cost)):
+            raise SystemExit(f"{w.name}: the reference's plan differs from quadnav's")
     per = {k: t / max(p.expansions, 1) * 1e3 for k, (t, p) in times.items()}
     mine = cpu / max(plan.expansions, 1) * 1e3
     print(
-        f"{'':13s} ms/expansion: quadnav {mine:.3f} ({plan.expansions}), batch 1 "
-        f"{per['batch 1']:.3f} ({b1.expansions}), plain {per['plain']:.3f}: "
-        f"{per['plain'] / mine:.1f}x the plain reference's speed per expansion"
+        f"{'':13s} ms/expansion: quadnav {mine:.3f} ({plan.expansions}), eager batch 1 "
+        f"{per['eager']:.3f} ({b1.expansions}), plain {per['plain']:.3f}: "
+        f"{per['plain'] / mine:.1f}x the plain reference's speed per expansion "
+        f"({per['plain'] / per['eager']:.1f}x at the same work)"
     )
 
 

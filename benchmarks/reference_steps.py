@@ -94,6 +94,7 @@ class PlainStepModel(StepModel):
 
     def __init__(self, *args, **kwargs) -> None:
         super().__init__(*args, **kwargs)
+        self.lazy = False  # every successor judged as it is scored (lazy_checks=false)
         # plain lists: scalar reads of them are what a plain implementation pays
         self._xyz_l = self.xyz.tolist()
         v = self.vrange
@@ -111,7 +112,8 @@ class PlainStepModel(StepModel):
         u = dz / v
         return math.sqrt(max(0.0, 1.0 - u * u))
 
-    def expand(self, keys, torsos, rejected) -> Successors:
+    def expand(self, keys, torsos, rejected, judge=True) -> Successors:
+        # (not lazy: every rule judges every candidate here, whatever ``judge`` says)
         c, track = self.c, self.track
         xyz = self._xyz_l
         cost, pair, base = self.cost, self.pair.tolist(), self.base_l

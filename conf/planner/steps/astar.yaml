@@ -58,6 +58,9 @@ max_time_s: 5.0          # budget of one plan in CPU seconds (the same on a load
 expand_batch: 8          # once the search stalls (no progress along the path for 32 expansions), states popped (lowest f
                          # first) and expanded together: their successors are scored in one
                          # vectorised pass (1 = plain A*, one state at a time)
+lazy_checks: true        # the costly rules (limb clearance, torso shift, torso pose) judge a successor only when the
+                         # search pops it, not every one it scores (the same plans; false: every successor at once)
+check_ahead: 2           # ... the next this many open entries popped and judged together (one vectorised pass)
 inflate_after: 256       # once the search has made no progress along the path for this many expansions (a plateau of
                          # f: a terrace's descent, a gap between blocks), the heuristic's weight grows by
                          # inflate_factor, again after as many more, up to max_inflation (0 = plain A*, never)

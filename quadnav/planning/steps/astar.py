@@ -83,6 +83,15 @@ Where the search departs from the report (each departure has a switch):
   f: a tight passage, a dead end to back out of), the loop pops up to ``expand_batch``
   states of lowest f and expands them together, so the array work of scoring their
   successors is done in one pass instead of one per state (~2.5x less per state at 8).
+- **Lazy checks** (new; ``lazy_checks: false`` judges every successor as it is scored): the
+  costly rules (limb clearance, torso shift, torso pose: most of a successor's price) judge
+  a successor only when the search pops it, with the next ``check_ahead`` open ones in the
+  same pass. While the search makes progress it pops about one successor per expansion
+  of the ~20 it scored; once it stalls, or where the rules turn most popped ones down (a
+  terrace's riser), it judges whole expansions at once again, the cheaper way there. The
+  plan is the same either way (a test pins it); the step search takes 10-40 % less CPU
+  on the terrain suite's worlds (``benchmarks/bench_steps.py``). The rejection counts then
+  count what the rules judged, not every candidate scored.
 - **Inflation** (new; ``inflate_after: 0`` is plain A*): once the search has stalled for
   ``inflate_after`` expansions, the heuristic's weight grows by ``inflate_factor`` (and again
   after as many more, up to ``max_inflation``), and the open list is re-keyed. A descent
@@ -114,7 +123,7 @@ from quadnav.planning.steps.base import FootstepPlan, StepPlanner
 from quadnav.planning.steps.heuristic import StepHeuristic
 from quadnav.planning.steps.path_track import PathTrack
 from quadnav.planning.steps.stability import stance_margin
-from quadnav.planning.steps.successors import REJECTIONS, StepModel, successor_radius
+from quadnav.planning.steps.successors import REJECTIONS, StepModel, Torso, successor_radius
 from quadnav.planning.steps.torso_estimate import base_state_feet
 from quadnav.robot.spec import Reach, RobotSpec
 from quadnav.world.world import Pose2
@@ -155,6 +164,8 @@ class AStarStepPlannerConfig:
     max_expansions: int = 20000
     max_time_s: float = 5.0
     expand_batch: int = 8
+    lazy_checks: bool = True
+    check_ahead: int = 2
     inflate_after: int = 256
     inflate_factor: float = 1.5
     max_inflation: float = 4.0
@@ -170,6 +181,10 @@ STALL_EXPANSIONS = 32
 CLOCK_EVERY = 16
 PROGRESS_M = 0.01
 HEURISTICS = ("path", "report")
+# lazy checks: the running share of judged successors kept, updated by this much per judging
+# (a memory of ~10 judgings), below which the next expansions are judged at once
+KEPT_RATE = 0.1
+LAZY_KEPT = 0.5
 
 
 class AStarStepPlanner(StepPlanner):
@@ -248,7 +263,8 @@ class AStarStepPlanner(StepPlanner):
             and c.inflate_after >= 0,
             "must be an integer >= 0 (0: never grow the heuristic's weight)",
         )
-        for key in ("max_expansions", "expand_batch"):
+        need("lazy_checks", isinstance(c.lazy_checks, bool), "must be true or false")
+        for key in ("max_expansions", "expand_batch", "check_ahead"):
             v = getattr(c, key)
             need(
                 key,
@@ -402,10 +418,14 @@ class AStarStepPlanner(StepPlanner):
         # moves the walk found unclean: (stance indices..., leg, landing index)
         banned_keys = {tuple(b[:5]) for b in banned}
 
-        # search nodes live in parallel lists; the heap holds (f, h, node id)
+        # search nodes live in parallel lists; the heap holds (f, h, node id). A node whose
+        # move the costly rules have not judged yet (``checked`` false: the model is lazy)
+        # is judged when it is popped, with the few popped beside it
         keys.append((*map(int, idx0), first_leg))
         parent: list[int] = [-1]
         g_of: list[float] = [0.0]
+        checked: list[bool] = [True]
+        torso_of: dict[int, Torso] = {}  # the estimated torso of each expanded node
         best_g: dict[tuple[int, ...], float] = {keys[0]: 0.0}
         t_start = model.torso(keys[0])
         h0 = float(heuristic(np.array([t_start.x]), np.array([t_start.y]), t_start.yaw)[0])
@@ -415,6 +435,29 @@ class AStarStepPlanner(StepPlanner):
         progress_at = 0  # the expansion at which the search last got further along the path
         # the heuristic's weight factor, and the expansion at which it last grew
         inflation, inflated_at = 1.0, 0
+
+        kept = [1.0]  # the running share of popped successors the costly rules kept
+
+        def judge(popped: list[tuple[float, float, int]]) -> list[tuple[float, float, int]]:
+            """The popped entries whose move the costly rules keep (judged once, together)."""
+            todo = [e[2] for e in popped if not checked[e[2]]]
+            if not todo:
+                return popped
+            moved = [keys[parent[n]] for n in todo]
+            ok = model.check(
+                moved,
+                [torso_of[parent[n]] for n in todo],
+                [keys[n][k[4] - 1] for n, k in zip(todo, moved, strict=True)],
+                rejected,
+            )
+            bad = set()
+            kept[0] = (1.0 - KEPT_RATE) * kept[0] + KEPT_RATE * float(ok.mean())
+            for n, good in zip(todo, ok.tolist(), strict=True):
+                checked[n] = good
+                if not good:
+                    bad.add(n)
+            return [e for e in popped if e[2] not in bad]
+
         while heap:
             # pop the open state of lowest f; once the search has stalled (no progress along
             # the path for STALL_EXPANSIONS expansions: it is filling a plateau of f, where
@@ -436,38 +479,65 @@ class AStarStepPlanner(StepPlanner):
             nids: list[int] = []
             torsos = []
             while heap and len(nids) < batch:
-                _, _, nid = heapq.heappop(heap)
-                key = keys[nid]
-                if key in closed:
-                    continue
-                closed.add(key)
-                torso = model.torso(key)
-                if (
-                    model.is_goal_turn(key)
-                    and heuristic.goal_error(torso.x, torso.y, torso.yaw) < c.goal_threshold
-                ):
-                    return self._result(
-                        nid, keys, parent, g_of, scatter, expansions, t0, base, rejected, inflation
-                    )
-                if expansions >= c.max_expansions:
-                    raise fail(
-                        f"step search spent max_expansions={c.max_expansions} "
-                        "without reaching the goal",
-                        expansions,
-                    )
-                if expansions % CLOCK_EVERY == 0 and time.thread_time() - cpu0 > c.max_time_s:
-                    raise fail(
-                        f"step search spent max_time_s={c.max_time_s} s of CPU time "
-                        "without reaching the goal",
-                        expansions,
-                    )
-                expansions += 1
-                nids.append(nid)
-                torsos.append(torso)
+                # the next few open entries (the costly rules judge unjudged ones together;
+                # those kept but not expanded now go back with the same key)
+                popped = []
+                want = max(batch - len(nids), c.check_ahead if model.lazy else 1)
+                while heap and len(popped) < want:
+                    entry = heapq.heappop(heap)
+                    if keys[entry[2]] not in closed:
+                        popped.append(entry)
+                for entry in judge(popped):
+                    nid = entry[2]
+                    key = keys[nid]
+                    if key in closed:
+                        continue
+                    if len(nids) >= batch:
+                        heapq.heappush(heap, entry)
+                        continue
+                    closed.add(key)
+                    torso = torso_of[nid] = model.torso(key)
+                    if (
+                        model.is_goal_turn(key)
+                        and heuristic.goal_error(torso.x, torso.y, torso.yaw) < c.goal_threshold
+                    ):
+                        return self._result(
+                            nid,
+                            keys,
+                            parent,
+                            g_of,
+                            scatter,
+                            expansions,
+                            t0,
+                            base,
+                            rejected,
+                            inflation,
+                        )
+                    if expansions >= c.max_expansions:
+                        raise fail(
+                            f"step search spent max_expansions={c.max_expansions} "
+                            "without reaching the goal",
+                            expansions,
+                        )
+                    if expansions % CLOCK_EVERY == 0 and time.thread_time() - cpu0 > c.max_time_s:
+                        raise fail(
+                            f"step search spent max_time_s={c.max_time_s} s of CPU time "
+                            "without reaching the goal",
+                            expansions,
+                        )
+                    expansions += 1
+                    nids.append(nid)
+                    torsos.append(torso)
             if not nids:
                 break
             parents = [keys[n] for n in nids]
-            succ = model.expand(parents, torsos, rejected)
+            # while the search makes progress, its successors wait to be judged until popped
+            # (most never are); once it stalls, most of them will be, and judging them all
+            # at once is the cheaper way (one vectorised pass for the batch's successors)
+            # ... and where the rules turn most popped ones down (a terrace's riser), the
+            # pops' judging costs more than judging every successor at once
+            lazy = model.lazy and not stalled and kept[0] >= LAZY_KEPT
+            succ = model.expand(parents, torsos, rejected, judge=not lazy)
             for b, (s_t, torso) in enumerate(zip(succ.progress, torsos, strict=True)):
                 if s_t > furthest[0]:
                     if s_t > furthest[0] + PROGRESS_M:
@@ -496,12 +566,15 @@ class AStarStepPlanner(StepPlanner):
                 k2 = child_base[b]
                 k2[key[4] - 1] = ci
                 k2 = tuple(k2)
-                if k2 in closed or gi >= best_g.get(k2, math.inf):
+                # (an unjudged move may yet be turned down: it keeps no better one out)
+                if k2 in closed or (not lazy and gi >= best_g.get(k2, math.inf)):
                     continue
-                best_g[k2] = gi
+                if not lazy:
+                    best_g[k2] = gi
                 keys.append(k2)
                 parent.append(nids[b])
                 g_of.append(gi)
+                checked.append(not lazy)
                 heapq.heappush(heap, (gi + inflation * hi, hi, len(keys) - 1))
         raise fail(
             f"step search ran out of states after {expansions} expansions: "

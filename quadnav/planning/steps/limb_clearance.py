@@ -59,26 +59,35 @@ class LimbClearance:
         # half beyond its own distance: both margins taken, the pass is never looser than
         # the check
         low = minimum_filter(np.where(np.isfinite(h), h, np.inf), size=3, mode="nearest")
-        rises = []
-        for radius in self.rings:
-            k = int(np.ceil(radius / self.res)) + 2
-            with np.errstate(invalid="ignore"):  # -inf - -inf where the map is unknown
-                rise = maximum_filter(h, size=2 * k + 1, mode="nearest") - low
-            rises.append(np.where(np.isfinite(rise), rise, np.inf))
-        inner = np.concatenate([[0.0], self.rings[:-1]])
+        self._low, self._h = low, h
+        self._rises: list[np.ndarray] | None = None
         # passed[limb, level, pitch]: the cells where a foot of that limb at that level and
-        # pitch passes every ring (one lookup per foothold in the search's inner loop)
+        # pitch passes every ring (one lookup per foothold in the search's inner loop), each
+        # field built the first time a foothold asks for it (a plan on level ground asks for
+        # a few of the 4 x levels x pitches; building them all took 40-60 ms per plan)
         shape = (4, len(underside.levels), len(underside.pitches))
         self.passed = np.ones((*shape, *h.shape), dtype=bool)
-        for li, lv, pi in np.ndindex(shape):
-            xy, z = underside.xy[li][lv][pi], underside.z[li][lv][pi]
-            d = np.hypot(xy[:, 0], xy[:, 1]) if len(z) else np.zeros(0)
-            for a, b, rise in zip(inner, self.rings, rises, strict=True):
-                ring = (d > a) & (d <= b)
-                if ring.any():
-                    self.passed[li, lv, pi] &= rise < float(z[ring].min()) - self.margin
+        self._built = np.zeros(shape, dtype=bool)
         self.default_level = int(underside.level_of(np.zeros(1))[0])
         self.default_pitch = int(underside.pitch_of(np.zeros(1))[0])
+
+    def _build(self, li: int, lv: int, pi: int) -> None:
+        """Fill ``passed[li, lv, pi]``."""
+        if self._rises is None:
+            self._rises = []
+            for radius in self.rings:
+                k = int(np.ceil(radius / self.res)) + 2
+                with np.errstate(invalid="ignore"):  # -inf - -inf where the map is unknown
+                    rise = maximum_filter(self._h, size=2 * k + 1, mode="nearest") - self._low
+                self._rises.append(np.where(np.isfinite(rise), rise, np.inf))
+        inner = np.concatenate([[0.0], self.rings[:-1]])
+        xy, z = self.under.xy[li][lv][pi], self.under.z[li][lv][pi]
+        d = np.hypot(xy[:, 0], xy[:, 1]) if len(z) else np.zeros(0)
+        for a, b, rise in zip(inner, self.rings, self._rises, strict=True):
+            ring = (d > a) & (d <= b)
+            if ring.any():
+                self.passed[li, lv, pi] &= rise < float(z[ring].min()) - self.margin
+        self._built[li, lv, pi] = True
 
     def _cells(self, xy: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         # GridMap.world_to_cell's rounding, but clipped where it raises: a limb near the
@@ -110,6 +119,13 @@ class LimbClearance:
         pitches = (
             self.under.pitch_of(pitch) if pitch is not None else np.full(n, self.default_pitch)
         )
+        new = ~self._built[limbs, levels, pitches]
+        if new.any():
+            fields = zip(
+                limbs[new].tolist(), levels[new].tolist(), pitches[new].tolist(), strict=True
+            )
+            for field in set(fields):
+                self._build(*field)
         iy, ix = self._cells(feet[:, :2])
         out = self.passed[limbs, levels, pitches, iy, ix]
         if out.all():

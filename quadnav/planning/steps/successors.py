@@ -156,6 +156,9 @@ class StepModel:
             if c.pose_slack_m is not None
             else serve_slack(robot.nominal_height)
         )
+        # the costly rules wait until the search pops a successor (``check``), unless a
+        # finite w_shift makes the shift check part of the step's cost
+        self.lazy = bool(c.lazy_checks) and (c.w_shift == 0 or math.isinf(c.w_shift))
 
     def _triangle_samples(self, feet_idx: np.ndarray, moving: np.ndarray):
         """``validity.triangle_grid`` of each state's staying triangle, kept per triple of
@@ -227,12 +230,110 @@ class StepModel:
         ok[flat] = serves(flat, r.flat[flat])
         return ok
 
+    def _rows(self, cand, row, legs, feet_xy, torsos) -> _Rows:
+        """The candidate rows (state ``row[r]``, landing ``cand[r]``) with what every later
+        rule and the cost read: the landing, the moving foot, the estimated yaw after it."""
+        r = _Rows(cand=cand, row=row, li=legs[row] - 1)
+        r.cxy = self.xy[cand]
+        r.moving = feet_xy[row, r.li]  # (n, 2): where the moving foot stands now
+        vx = np.array([t.vx for t in torsos])[row]
+        vy = np.array([t.vy for t in torsos])[row]
+        sg = _YAW_SIGN[r.li]
+        # the estimated torso yaw after the move, from the sums (one foot changed)
+        r.nyaw = np.arctan2(
+            vy + sg * (r.cxy[:, 1] - r.moving[:, 1]), vx + sg * (r.cxy[:, 0] - r.moving[:, 0])
+        )
+        r.yaw = r.nyaw
+        return r
+
+    def _rules(self, r: _Rows, feet_idx, legs, torsos, rejected: dict[str, int]) -> None:
+        """The costly rules (limb clearance, torso shift, torso pose), in that order, on the
+        rows ``r`` (filtered in place; with a finite ``w_shift`` the shift prices a row in
+        ``r.penalty`` instead)."""
+        c = self.c
+        feet_xy = self.xy[feet_idx]  # (b, 4, 2)
+        feet_xyz = self.xyz[feet_idx]  # (b, 4, 3)
+        if self.vrange is not None or self.clearance is not None or self.pose is not None:
+            # each foot's height above the plane of the four and the landing (the torso
+            # tilted towards it as far as the gait may), and that plane: the 3-D reach, the
+            # limb clearance's level and the torso pose check read them
+            r.offsets, r.gradient = plane_fit_moved(
+                feet_xyz[r.row], self.xyz[r.cand], c.shift_max_tilt_rad
+            )
+        if c.w_shift > 0:
+            # the heading the gait will use: the 2-D Kabsch fit of the base state to the
+            # new stance (fit_torso_xy_yaw), linear in each foot, so one foot's update
+            ax, ay = self.base_c[r.li, 0], self.base_c[r.li, 1]
+            ddx, ddy = r.cxy[:, 0] - r.moving[:, 0], r.cxy[:, 1] - r.moving[:, 1]
+            k_sin = np.array([t.k_sin for t in torsos])[r.row]
+            k_cos = np.array([t.k_cos for t in torsos])[r.row]
+            r.yaw = np.arctan2(k_sin + ax * ddy - ay * ddx, k_cos + ax * ddx + ay * ddy)
+        if self.clearance is not None:
+            # the limb standing there must clear the faces around it (its shin leans out),
+            # with the torso pitched along the clipped plane of the feet's slope. Before the
+            # torso shift: it is the cheaper test of the two, and turns down as many
+            slope = r.gradient[:, 0] * np.cos(r.yaw) + r.gradient[:, 1] * np.sin(r.yaw)
+            ok = self.clearance.ok(r.li, self.xyz[r.cand], r.yaw, r.offsets[:, 4], np.arctan(slope))
+            rejected["limb_clearance"] += len(r) - int(ok.sum())
+            r.keep(ok)
+            if not len(r):
+                return
+        if c.w_shift > 0:
+            shift = _Shift(
+                self, feet_xy, feet_xyz, legs, self._triangle_samples(feet_idx, legs - 1)
+            )
+            ok, r.centre = shift.region(r, np.arange(len(r)), self.vrange is not None)
+            if self.pose is not None:
+                # the 3-D circles assume the torso at its nominal height over the plane of
+                # the feet; where they refuse, the pose check at the flat circles' centre
+                # decides (a torso raised over a terrace's edge serves a foot below it)
+                r.three_d = ok
+                r.flat = np.full((len(r), 2), np.nan)
+                todo = np.flatnonzero(~ok)
+                if len(todo):
+                    ok2, r.flat[todo] = shift.region(r, todo, False)
+                    ok = ok | np.isin(np.arange(len(r)), todo[ok2])
+            r.shifts = ok
+            if math.isinf(c.w_shift):
+                rejected["torso_shift"] += len(r) - int(ok.sum())
+                r.keep(ok)
+            else:
+                r.penalty = np.where(ok, 0.0, c.w_shift)
+        if self.pose is not None and len(r):
+            ok = self._pose_ok(r, feet_xyz, shift)
+            rejected["torso_pose"] += len(r) - int(ok.sum())
+            r.keep(ok)
+
+    def check(
+        self, keys: list[tuple[int, ...]], torsos: list[Torso], landings, rejected
+    ) -> np.ndarray:
+        """``(n,)`` bool: whether the costly rules keep each move (state ``keys[m]``, with
+        its ``torsos[m]``, landing its moving foot on foothold ``landings[m]``), counting in
+        ``rejected`` what each turns down. With ``lazy`` the search calls this on the
+        successors it pops, not on every one ``expand`` scored."""
+        n = len(keys)
+        legs = np.array([k[4] for k in keys], dtype=np.int64)
+        feet_idx = np.array([k[:4] for k in keys], dtype=np.int64)
+        r = self._rows(
+            np.asarray(landings, dtype=np.int64), np.arange(n), legs, self.xy[feet_idx], torsos
+        )
+        r.move = np.arange(n)
+        self._rules(r, feet_idx, legs, torsos, rejected)
+        ok = np.zeros(n, dtype=bool)
+        ok[r.move] = True
+        return ok
+
     # ---- a batch of states -----------------------------------------------------------------
     def expand(
-        self, keys: list[tuple[int, ...]], torsos: list[Torso], rejected: dict[str, int]
+        self,
+        keys: list[tuple[int, ...]],
+        torsos: list[Torso],
+        rejected: dict[str, int],
+        judge: bool = True,
     ) -> Successors:
-        """Every valid successor of the states ``keys`` (with their ``torsos``), scored;
-        ``rejected`` counts the candidates each rule turned down."""
+        """Every successor of the states ``keys`` (with their ``torsos``) the rules keep,
+        scored; ``rejected`` counts the candidates each rule turned down. ``judge=False``
+        leaves the costly rules to ``check`` (only with ``lazy``)."""
         c, track = self.c, self.track
         b = len(keys)
         legs = np.array([k[4] for k in keys], dtype=np.int64)
@@ -283,70 +384,11 @@ class StepModel:
         cand, row = cand[ok], row[ok]
         if not len(cand):
             return out
-        r = _Rows(cand=cand, row=row, li=legs[row] - 1)
-        r.cxy = self.xy[cand]
-        r.moving = feet_xy[row, r.li]  # (n, 2): where the moving foot stands now
-        vx = np.array([t.vx for t in torsos])[row]
-        vy = np.array([t.vy for t in torsos])[row]
-        sg = _YAW_SIGN[r.li]
-        # the estimated torso yaw after the move, from the sums (one foot changed)
-        r.nyaw = np.arctan2(
-            vy + sg * (r.cxy[:, 1] - r.moving[:, 1]), vx + sg * (r.cxy[:, 0] - r.moving[:, 0])
-        )
-        r.yaw = r.nyaw
-        feet_xyz = self.xyz[feet_idx]  # (b, 4, 3)
-        if self.vrange is not None or self.clearance is not None or self.pose is not None:
-            # each foot's height above the plane of the four and the landing (the torso
-            # tilted towards it as far as the gait may), and that plane: the 3-D reach, the
-            # limb clearance's level and the torso pose check read them
-            r.offsets, r.gradient = plane_fit_moved(
-                feet_xyz[row], self.xyz[cand], c.shift_max_tilt_rad
-            )
-        if c.w_shift > 0:
-            # the heading the gait will use: the 2-D Kabsch fit of the base state to the
-            # new stance (fit_torso_xy_yaw), linear in each foot, so one foot's update
-            ax, ay = self.base_c[r.li, 0], self.base_c[r.li, 1]
-            ddx, ddy = r.cxy[:, 0] - r.moving[:, 0], r.cxy[:, 1] - r.moving[:, 1]
-            k_sin = np.array([t.k_sin for t in torsos])[row]
-            k_cos = np.array([t.k_cos for t in torsos])[row]
-            r.yaw = np.arctan2(k_sin + ax * ddy - ay * ddx, k_cos + ax * ddx + ay * ddy)
-        if self.clearance is not None:
-            # the limb standing there must clear the faces around it (its shin leans out),
-            # with the torso pitched along the clipped plane of the feet's slope. Before the
-            # torso shift: it is the cheaper test of the two, and turns down as many
-            slope = r.gradient[:, 0] * np.cos(r.yaw) + r.gradient[:, 1] * np.sin(r.yaw)
-            ok = self.clearance.ok(r.li, self.xyz[r.cand], r.yaw, r.offsets[:, 4], np.arctan(slope))
-            rejected["limb_clearance"] += len(r) - int(ok.sum())
-            r.keep(ok)
+        r = self._rows(cand, row, legs, feet_xy, torsos)
+        if judge or not self.lazy:
+            self._rules(r, feet_idx, legs, torsos, rejected)
             if not len(r):
                 return out
-        if c.w_shift > 0:
-            shift = _Shift(
-                self, feet_xy, feet_xyz, legs, self._triangle_samples(feet_idx, legs - 1)
-            )
-            ok, r.centre = shift.region(r, np.arange(len(r)), self.vrange is not None)
-            if self.pose is not None:
-                # the 3-D circles assume the torso at its nominal height over the plane of
-                # the feet; where they refuse, the pose check at the flat circles' centre
-                # decides (a torso raised over a terrace's edge serves a foot below it)
-                r.three_d = ok
-                r.flat = np.full((len(r), 2), np.nan)
-                todo = np.flatnonzero(~ok)
-                if len(todo):
-                    ok2, r.flat[todo] = shift.region(r, todo, False)
-                    ok = ok | np.isin(np.arange(len(r)), todo[ok2])
-            r.shifts = ok
-            if math.isinf(c.w_shift):
-                rejected["torso_shift"] += len(r) - int(ok.sum())
-                r.keep(ok)
-            else:
-                r.penalty = np.where(ok, 0.0, c.w_shift)
-        if self.pose is not None and len(r):
-            ok = self._pose_ok(r, feet_xyz, shift)
-            rejected["torso_pose"] += len(r) - int(ok.sum())
-            r.keep(ok)
-        if not len(r):
-            return out
         cand, row, li, cxy, moving, nyaw = r.cand, r.row, r.li, r.cxy, r.moving, r.nyaw
         penalty = r.penalty
         # the parabola's X, Y are along and across the desired torso heading (the report's

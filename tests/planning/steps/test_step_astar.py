@@ -214,6 +214,8 @@ def test_the_plan_is_deterministic(flat, robot, reach):
         ({"inflate_factor": 1.0}, "planner.steps.inflate_factor=1.0"),
         ({"max_inflation": 0.5}, "planner.steps.max_inflation=0.5"),
         ({"inflate_after": -1}, "planner.steps.inflate_after=-1"),
+        ({"lazy_checks": "yes"}, "planner.steps.lazy_checks=yes"),
+        ({"check_ahead": 0}, "planner.steps.check_ahead=0"),
         ({"w_typo": 1.0}, "unknown parameter"),
     ],
 )

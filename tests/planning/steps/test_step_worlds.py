@@ -202,7 +202,8 @@ def test_the_plain_reference_plans_the_same_steps(height):
     params = {k: v for k, v in inputs.cfg.planner.steps.items() if k != "_target_"}
     # the expansion budget only: the plain planner is slow, and the clock must not decide
     params["max_time_s"] = 1e6
-    one = inputs.plan(AStarStepPlanner(**{**params, "expand_batch": 1}))
+    # (the reference judges every successor it scores: so does lazy_checks=false)
+    one = inputs.plan(AStarStepPlanner(**{**params, "expand_batch": 1, "lazy_checks": False}))
     plain = inputs.plan(PlainAStar(**params))
     np.testing.assert_array_equal(plain.indices, one.indices)
     assert plain.cost == pytest.approx(one.cost, rel=1e-12)
@@ -210,6 +211,33 @@ def test_the_plain_reference_plans_the_same_steps(height):
     assert one.rejections["torso_shift"] > 0 and one.rejections["torso_pose"] > 0
     if height > 0.3:
         assert one.rejections["limb_clearance"] > 0 and one.rejections["torso_pose"] > 100
+
+
+@pytest.mark.parametrize("world", ["step", "terraces"])
+def test_lazy_checks_plan_the_same_steps_as_judging_every_successor(world):
+    """With lazy_checks (the default) the costly rules judge a successor only when the
+    search pops it: the plan is the same, step for step, as judging every successor scored,
+    on the step (where the rules judged ~45 % fewer) and on terraces (where the rules turn
+    most popped successors down, and the search judges whole expansions at once for a
+    while: the two ways mix in one search)."""
+    inputs = Inputs(world, *(("world.step_height=0.35",) if world == "step" else ()))
+    params = {k: v for k, v in inputs.cfg.planner.steps.items() if k != "_target_"}
+    params["max_time_s"] = 1e6  # the clock must not decide
+    eager = inputs.plan(AStarStepPlanner(**{**params, "lazy_checks": False}))
+    lazy = inputs.plan(AStarStepPlanner(**{**params, "lazy_checks": True}))
+    np.testing.assert_array_equal(lazy.indices, eager.indices)
+    assert lazy.cost == pytest.approx(eager.cost, rel=1e-12)
+    assert lazy.expansions == eager.expansions
+    costly = ("limb_clearance", "torso_shift", "torso_pose")
+    for rule in costly:
+        assert eager.rejections[rule] > 0, rule
+    # the cheap rules judge every candidate either way; the costly ones only those popped
+    for rule in ("height", "kinematics"):
+        assert lazy.rejections[rule] == eager.rejections[rule], rule
+    judged_lazy = sum(lazy.rejections[r] for r in costly)
+    assert judged_lazy <= sum(eager.rejections[r] for r in costly)
+    if world == "step":
+        assert judged_lazy < 0.7 * sum(eager.rejections[r] for r in costly)
 
 
 def test_a_turned_start_turns_over_several_steps():
