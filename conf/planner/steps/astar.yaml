@@ -54,7 +54,9 @@ pose_slack_m: null       # ... that far inside (metres); null = the robot's: 0.0
                          # of its band on terraces had < 0.03 m here)
 max_start_snap_m: 0.2    # the start's base-state feet must have a foothold this close (metres)
 max_expansions: 20000    # expansion budget; then status no_step_plan
-max_time_s: 5.0          # budget of one plan in CPU seconds (the same on a loaded machine); then status no_step_plan
+max_time_s: 15.0         # budget of one plan in CPU seconds (the same on a loaded machine); then status no_step_plan.
+                         # A terrace shorter than the robot took 2,200-7,900 expansions, 2.7-9.7 s here (3 of the
+                         # terrain suite's 10 terraces); 5 s made them fail with the machine's speed
 expand_batch: 8          # once the search stalls (no progress along the path for 32 expansions), states popped (lowest f
                          # first) and expanded together: their successors are scored in one
                          # vectorised pass (1 = plain A*, one state at a time)

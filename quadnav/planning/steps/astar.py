@@ -104,7 +104,12 @@ Where the search departs from the report (each departure has a switch):
   long, the plan is the same. The weight stays grown for the rest of the plan: lowering it
   again would pull the search back into the plateau it left.
 - **Budgets**: ``max_expansions`` and ``max_time_s`` (CPU seconds of the search's thread,
-  so a loaded machine gives the same answer) end the search with ``no_step_plan``.
+  so a loaded machine gives about the same answer) end the search with ``no_step_plan``.
+  15 s by default: a search on level ground or blocks takes 0.2-1 s, but where a terrace
+  is shorter than the robot (its front feet step down before its rear feet have stepped
+  up) it took up to 7,900 expansions, 9.7 s here, and 3 of the terrain suite's 10 terraces
+  came within 1-2x of the 5 s budget this once was: a slower machine, or one whose two
+  cores share a physical core, failed them.
 """
 
 from __future__ import annotations
@@ -162,7 +167,7 @@ class AStarStepPlannerConfig:
     pose_slack_m: float | None = None  # None: pose_check.SERVE_SLACK, scaled to the robot
     max_start_snap_m: float = 0.2
     max_expansions: int = 20000
-    max_time_s: float = 5.0
+    max_time_s: float = 15.0
     expand_batch: int = 8
     lazy_checks: bool = True
     check_ahead: int = 2
