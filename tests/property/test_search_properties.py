@@ -1,5 +1,5 @@
-"""The generic A* (``planning/search.py``) against scipy's Dijkstra on random grids, in both
-storage modes (a successor callable, and ``LatticeMoves``), with and without a heuristic."""
+"""The lattice A* (``planning/search.py``) against scipy's Dijkstra on random grids, with and
+without a heuristic."""
 
 from __future__ import annotations
 
@@ -65,8 +65,8 @@ def _path_cost(path, entry, offsets, move_cost):
 
 
 @FAST
-@given(grid=grids(), mode=st.sampled_from(["callable", "lattice"]), use_h=st.booleans())
-def test_astar_finds_the_dijkstra_cost_or_says_there_is_none(grid, mode, use_h):
+@given(grid=grids(), use_h=st.booleans())
+def test_astar_finds_the_dijkstra_cost_or_says_there_is_none(grid, use_h):
     nx, ny, entry, move_cost, start, goal = grid
     offsets, graph = _graph(nx, ny, entry, move_cost)
     dist = dijkstra(graph, indices=start)
@@ -74,14 +74,7 @@ def test_astar_finds_the_dijkstra_cost_or_says_there_is_none(grid, mode, use_h):
     x, y = np.arange(nx * ny) % nx, np.arange(nx * ny) // nx
     h = np.maximum(np.abs(x - goal % nx), np.abs(y - goal // nx)) * 1.0 if use_h else None
     h = np.zeros(nx * ny) if h is None else h.astype(np.float64)
-    if mode == "lattice":
-        succ = LatticeMoves([offsets], move_cost, entry, group=nx * ny)
-    else:
-
-        def succ(s):
-            ids = [s + d for d in offsets]
-            return ids, [entry[i] + m for i, m in zip(ids, move_cost, strict=True)]
-
+    succ = LatticeMoves([offsets], move_cost, entry, group=nx * ny)
     result = astar(start, succ, h, lambda s: s == goal, n_states=nx * ny)
     if start != goal and not np.isfinite(dist[goal]):
         assert result.status == EXHAUSTED and result.path == [] and result.cost == np.inf
@@ -104,15 +97,13 @@ def test_astar_finds_the_dijkstra_cost_or_says_there_is_none(grid, mode, use_h):
         assert short.expansions == result.expansions - 1 and short.path == []
 
 
-@pytest.mark.parametrize("mode", ["callable", "lattice"])
-def test_a_spent_time_budget_ends_the_search_at_its_first_clock_check(mode):
+def test_a_spent_time_budget_ends_the_search_at_its_first_clock_check():
     """A budget of 0 s: the clock is read every _CLOCK_EVERY expansions from the first, so
     the search stops before expanding anything and says why."""
     nx = ny = 40
     entry = np.ones(nx * ny)
     offsets = [1, -1, nx, -nx]
-    moves = LatticeMoves([offsets], [0.0] * 4, entry, group=nx * ny)  # each move costs 1
-    succ = moves if mode == "lattice" else (lambda s: ([s + d for d in offsets], [1.0] * 4))
+    succ = LatticeMoves([offsets], [0.0] * 4, entry, group=nx * ny)  # each move costs 1
     start = 20 * nx + 20
     r = astar(start, succ, np.zeros(nx * ny), lambda s: False, n_states=nx * ny, time_budget_s=0.0)
     assert r.status == TIME_BUDGET and r.expansions == 0 and r.path == []

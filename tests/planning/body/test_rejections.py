@@ -4,6 +4,7 @@ classifies every successor itself."""
 
 from __future__ import annotations
 
+import heapq
 import math
 from collections import Counter
 
@@ -15,7 +16,6 @@ from quadnav.errors import StageFailure
 from quadnav.planning.body.astar import AStarBodyPlanner, Lattice
 from quadnav.planning.body.base import BODY_REJECTIONS
 from quadnav.planning.body.ompl_planner import OmplBodyPlanner
-from quadnav.planning.search import astar
 
 RES = 0.1  # coarse maps: the lattice steps are whole cells, and the tests stay fast
 TERRAIN_RULES = ("unknown", "cost", "height_spread", "reach", "body_clearance")
@@ -106,6 +106,27 @@ def test_an_invalid_start_counts_its_rule():
     assert rejections == {**dict.fromkeys(BODY_REJECTIONS, 0), "unknown": 1}
 
 
+def plain_astar(start, successors, h, is_goal) -> tuple[bool, int]:
+    """``planning.search.astar``'s loop over a successor callable, with dicts (whether the
+    goal was found, and the expansions): the same order of pops, so the same expansions."""
+    g, closed, heap, expansions = {start: 0.0}, set(), [(h[start], h[start], start)], 0
+    while heap:
+        _, _, s = heapq.heappop(heap)
+        if s in closed:
+            continue
+        if is_goal(s):
+            return True, expansions
+        closed.add(s)
+        expansions += 1
+        ids, costs = successors(s)
+        for t, c in zip(ids.tolist(), costs.tolist(), strict=True):
+            g_t = g[s] + c
+            if g_t < g.get(t, math.inf) and t not in closed and g_t + h[t] < math.inf:
+                g[t] = g_t
+                heapq.heappush(heap, (g_t + h[t], h[t], t))
+    return False, expansions
+
+
 def test_counts_match_a_search_that_classifies_every_successor():
     """The planner counts after its search, in numpy; the same search run with a Python
     successor function that classifies each successor as it meets it gives the same
@@ -142,8 +163,10 @@ def test_counts_match_a_search_that_classifies_every_successor():
                 counts["dead_end"] += 1
         return ids, entry[ids] + move_cost[k]
 
-    result = astar(lat.index_of(START), successors, h, lambda s: err[s] < cfg.goal_threshold)
-    assert result.found and result.expansions == path.expansions
+    found, expansions = plain_astar(
+        lat.index_of(START), successors, h, lambda s: err[s] < cfg.goal_threshold
+    )
+    assert found and expansions == path.expansions
     assert {**dict.fromkeys(BODY_REJECTIONS, 0), **counts} == path.rejections
     assert path.rejections["unknown"] > 0
 

@@ -1,6 +1,6 @@
-"""Known answers of the generic A* (``planning/search.py``) at its edges: dead ends, single
-successors, the wall-clock check every _CLOCK_EVERY expansions, an infinite heuristic on a
-lattice, malformed successor tables (issue 19's search survivors)."""
+"""Known answers of the lattice A* (``planning/search.py``) at its edges: dead ends, single
+successors, the wall-clock check every _CLOCK_EVERY expansions, an infinite heuristic,
+malformed move tables, bad arguments (issue 19's search survivors)."""
 
 from __future__ import annotations
 
@@ -19,29 +19,31 @@ from quadnav.planning.search import (
 )
 
 
-def _chain_successors(n):
-    """0 -> 1 -> ... -> n-1, each state with exactly one successor, the last with none."""
-
-    def succ(s):
-        return ([s + 1], [1.0]) if s < n - 1 else ([], [])
-
-    return succ
+def _chain(n):
+    """A row 0 -> 1 -> ... -> n-1 (each move one to the right, cost 1), its end a border."""
+    entry = np.ones(n + 1)
+    entry[n] = np.inf
+    return LatticeMoves([[1]], [0.0], entry, group=n + 1)
 
 
 def test_a_chain_of_single_successors_is_followed_to_its_end():
     n = 12
-    r = astar(0, _chain_successors(n), np.zeros(n), lambda s: s == n - 1)
+    r = astar(0, _chain(n), np.zeros(n + 1), lambda s: s == n - 1, n_states=n + 1)
     assert r.status == FOUND and r.path == list(range(n)) and r.cost == n - 1.0
     assert r.expansions == n - 1
-    r = astar(0, _chain_successors(n), np.zeros(n), lambda s: False)
+    r = astar(0, _chain(n), np.zeros(n + 1), lambda s: False, n_states=n + 1)
     assert r.status == EXHAUSTED and r.expansions == n and r.cost == np.inf
 
 
 def test_a_dead_end_expanded_first_does_not_end_the_search():
-    """0 -> 1 (cost 1, no successors) and 0 -> 2 (cost 2) -> 3 (the goal): 1 is expanded
-    first, found to lead nowhere, and the search goes on through 2."""
-    edges = {0: ([1, 2], [1.0, 2.0]), 1: ([], []), 2: ([3], [1.0]), 3: ([], [])}
-    r = astar(0, lambda s: edges[s], np.zeros(4), lambda s: s == 3)
+    """0 -> 1 (cost 1, no way on) and 0 -> 2 (cost 2) -> 3 (the goal), one state per group,
+    state 4 a border padding every row to two moves: 1 is expanded first, found to lead
+    nowhere, and the search goes on through 2."""
+    entry = np.array([0.0, 0.0, 0.0, 0.0, np.inf])
+    offsets = [[1, 2], [3, 3], [1, 2], [1, 1], [0, 0]]
+    costs = [[1.0, 2.0], [0.0, 0.0], [1.0, 0.0], [0.0, 0.0], [0.0, 0.0]]
+    moves = LatticeMoves(offsets, costs, entry, group=1)
+    r = astar(0, moves, np.zeros(5), lambda s: s == 3, n_states=5)
     assert r.status == FOUND and r.path == [0, 2, 3] and r.cost == 3.0
     assert r.expansions == 3  # 0, 1 (the dead end), 2
 
@@ -61,22 +63,17 @@ def test_the_wall_clock_is_read_every_clock_every_expansions():
     first clock reading after the start, at expansion _CLOCK_EVERY (256), where the search
     stops; never before (the clock is read at 0, then not until 256)."""
     n = 3 * search._CLOCK_EVERY
-    r = astar(0, _chain_successors(n), np.zeros(n), _slow_goal_test(6e-4), time_budget_s=0.04)
+    r = astar(
+        0, _chain(n), np.zeros(n + 1), _slow_goal_test(6e-4), n_states=n + 1, time_budget_s=0.04
+    )
     assert r.status == TIME_BUDGET
     assert r.expansions == search._CLOCK_EVERY
     assert r.path == [] and r.cost == np.inf
     assert 0.04 < r.search_s < 60.0
-    # the same on a lattice: a row of n cells, each move one to the right
-    entry = np.ones(n + 1)
-    entry[n] = np.inf  # the border
-    moves = LatticeMoves([[1]], [0.0], entry, group=n + 1)
-    r = astar(0, moves, np.zeros(n + 1), _slow_goal_test(6e-4), n_states=n + 1, time_budget_s=0.04)
-    assert r.status == TIME_BUDGET and r.expansions == search._CLOCK_EVERY
-    assert 0.04 < r.search_s < 60.0
 
 
 def test_a_failed_search_reports_its_time():
-    r = astar(0, _chain_successors(3), np.zeros(3), lambda s: False)
+    r = astar(0, _chain(3), np.zeros(4), lambda s: False, n_states=4)
     assert r.status == EXHAUSTED
     assert isinstance(r.search_s, float) and 0.0 <= r.search_s < 60.0
 
@@ -93,13 +90,6 @@ def test_a_lattice_state_with_an_infinite_heuristic_is_never_queued():
     assert r.status == FOUND and r.path == [0, 1, 2, 3] and r.cost == 4.5
 
 
-def test_successor_lists_of_unequal_length_are_refused():
-    with pytest.raises(ValueError, match="zip"):
-        astar(0, lambda s: ([1, 2], [1.0]), np.zeros(3), lambda s: s == 2)
-    with pytest.raises(ValueError, match="zip"):  # a heuristic callable that drops an id
-        astar(0, lambda s: ([1, 2], [1.0, 1.0]), lambda ids: np.zeros(1), lambda s: s == 2)
-
-
 def test_lattice_tables_of_unequal_length_are_refused():
     entry = np.array([np.inf, 1.0, 1.0, 1.0, np.inf])
     kw = {"n_states": 5}
@@ -112,10 +102,11 @@ def test_lattice_tables_of_unequal_length_are_refused():
         astar(1, moves, np.zeros(5), bool, **kw)
 
 
-def test_lattice_moves_need_n_states_and_a_table():
+def test_the_moves_must_be_a_lattice_and_the_heuristic_a_table_over_it():
     moves = LatticeMoves([[1]], [1.0], np.ones(3), group=3)
-    message = r"^astar with LatticeMoves needs n_states and a heuristic array$"
-    with pytest.raises(ValueError, match=message):
-        astar(0, moves, np.zeros(3), bool)
-    with pytest.raises(ValueError, match=message):
-        astar(0, moves, lambda ids: np.zeros(len(ids)), bool, n_states=3)
+    with pytest.raises(TypeError, match=r"^astar: moves must be a LatticeMoves, not function$"):
+        astar(0, lambda s: ([1], [1.0]), np.zeros(3), bool, n_states=3)
+    with pytest.raises(ValueError, match=r"heuristic table has shape \(2,\), not \(3,\)"):
+        astar(0, moves, np.zeros(2), bool, n_states=3)
+    with pytest.raises(ValueError, match=r"heuristic table has shape \(\), not \(3,\)"):
+        astar(0, moves, 0.0, bool, n_states=3)
