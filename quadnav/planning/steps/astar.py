@@ -11,7 +11,9 @@ The pieces, each in its own module:
   one vectorised pass;
 - ``heuristic.StepHeuristic``: Algorithm 7's heuristic on the estimated torso, and the goal
   metric;
-- this module: the planner's parameters, the search loop and the plan it returns.
+- ``search_loop.StepSearch``: the A* loop (pops, lazy judging, batches, inflation, budgets,
+  and where a failed search stalled);
+- this module: the planner's parameters, the start state and the plan it returns.
 
 Where the search departs from the report (each departure has a switch):
 
@@ -114,7 +116,6 @@ Where the search departs from the report (each departure has a switch):
 
 from __future__ import annotations
 
-import heapq
 import math
 import time
 from dataclasses import dataclass
@@ -127,8 +128,9 @@ from quadnav.planning.body.base import BodyPath
 from quadnav.planning.steps.base import FootstepPlan, StepPlanner
 from quadnav.planning.steps.heuristic import StepHeuristic
 from quadnav.planning.steps.path_track import PathTrack
+from quadnav.planning.steps.search_loop import StepSearch
 from quadnav.planning.steps.stability import stance_margin
-from quadnav.planning.steps.successors import REJECTIONS, StepModel, Torso, successor_radius
+from quadnav.planning.steps.successors import REJECTIONS, StepModel, successor_radius
 from quadnav.planning.steps.torso_estimate import base_state_feet
 from quadnav.robot.spec import Reach, RobotSpec
 from quadnav.world.world import Pose2
@@ -177,19 +179,7 @@ class AStarStepPlannerConfig:
 
 
 STABILITY_POINTS = ("support_centroid", "torso")
-# the search has stalled when it got no further than PROGRESS_M along the body path in the
-# last STALL_EXPANSIONS expansions (a step moves the torso ~dL / 4: 4 cm for robosimian)
-STALL_EXPANSIONS = 32
-# expansions between reads of the CPU clock: on a loaded machine (a sweep's jobs on every
-# core) a read took 1-5 ms here, as long as the expansion itself; 16 expansions overrun a
-# 5 s budget by a few ms
-CLOCK_EVERY = 16
-PROGRESS_M = 0.01
 HEURISTICS = ("path", "report")
-# lazy checks: the running share of judged successors kept, updated by this much per judging
-# (a memory of ~10 judgings), below which the next expansions are judged at once
-KEPT_RATE = 0.1
-LAZY_KEPT = 0.5
 
 
 class AStarStepPlanner(StepPlanner):
@@ -355,12 +345,7 @@ class AStarStepPlanner(StepPlanner):
         stance: tuple[np.ndarray, int] | None = None,
         banned: frozenset = frozenset(),
     ) -> FootstepPlan:
-        t0 = time.perf_counter()
-        # the budget is CPU time: a sweep's jobs share the cores, and a wall-clock budget
-        # made the same search succeed or fail with the machine's load. The search runs on
-        # this thread, so the clock is the thread's (time.process_time sums every thread of
-        # the process: pybullet's, BLAS's, embree's), read every CLOCK_EVERY expansions
-        cpu0 = time.thread_time()
+        t0, cpu0 = time.perf_counter(), time.thread_time()  # (StepSearch's clock)
         c = self.cfg
         scatter = maps.scatter
         order = tuple(int(x) for x in robot.step_order)
@@ -368,33 +353,20 @@ class AStarStepPlanner(StepPlanner):
             raise ConfigError(
                 f"robot.step_order={list(order)}: must be a permutation of 1, 2, 3, 4"
             )
-        track = PathTrack(body_path.poses)
-        # how far along the body path the search got, and where: where a failed search
-        # stalled is the first thing to look at
-        furthest = [-1.0, math.nan, math.nan, 0]
-        # candidate footholds turned down, by the rule that turned them down
-        rejected = dict.fromkeys(REJECTIONS, 0)
-        keys: list[tuple[int, ...]] = []
 
-        def fail(msg: str, expansions: int = 0) -> StageFailure:
-            metrics = {
-                "step_search_s": time.perf_counter() - t0,
-                "step_expansions": expansions,
-                "step_rejections": dict(rejected),
-            }
-            if furthest[0] >= 0:
-                s_, x_, y_, far = furthest
-                msg += (
-                    f" (it got {s_:.2f} m along the body path's {track.length:.2f} m, "
-                    f"torso at ({x_:.2f}, {y_:.2f}))"
-                )
-                metrics["step_progress_m"] = s_
-                # the stance it stalled at, and whose turn it was there (for a look at why)
-                metrics["step_stall"] = (scatter.xyz[list(keys[far][:4])], keys[far][4])
-            return StageFailure("no_step_plan", msg, **metrics)
+        def fail(msg: str) -> StageFailure:  # before the search starts
+            rejections = dict.fromkeys(REJECTIONS, 0)
+            return StageFailure(
+                "no_step_plan",
+                msg,
+                step_search_s=time.perf_counter() - t0,
+                step_expansions=0,
+                step_rejections=rejections,
+            )
 
         if len(scatter) == 0:
             raise fail("the scatter list is empty: no foothold is cheap enough to stand on")
+        track = PathTrack(body_path.poses)
         dl = float(c.dl) if c.dl is not None else float(robot.step_length)
         target_m = (
             float(c.stability_target_m)
@@ -420,183 +392,14 @@ class AStarStepPlanner(StepPlanner):
             first_leg = order[0]
         else:  # a re-plan mid-walk: the feet stand where they stand, the turn is whose it is
             idx0, first_leg = np.asarray(stance[0], dtype=np.int64), int(stance[1])
-        # moves the walk found unclean: (stance indices..., leg, landing index)
-        banned_keys = {tuple(b[:5]) for b in banned}
-
-        # search nodes live in parallel lists; the heap holds (f, h, node id). A node whose
-        # move the costly rules have not judged yet (``checked`` false: the model is lazy)
-        # is judged when it is popped, with the few popped beside it
-        keys.append((*map(int, idx0), first_leg))
-        parent: list[int] = [-1]
-        g_of: list[float] = [0.0]
-        checked: list[bool] = [True]
-        torso_of: dict[int, Torso] = {}  # the estimated torso of each expanded node
-        best_g: dict[tuple[int, ...], float] = {keys[0]: 0.0}
-        t_start = model.torso(keys[0])
-        h0 = float(heuristic(np.array([t_start.x]), np.array([t_start.y]), t_start.yaw)[0])
-        heap: list[tuple[float, float, int]] = [(h0, h0, 0)]
-        closed: set[tuple[int, ...]] = set()
-        expansions = 0
-        progress_at = 0  # the expansion at which the search last got further along the path
-        # the heuristic's weight factor, and the expansion at which it last grew
-        inflation, inflated_at = 1.0, 0
-
-        kept = [1.0]  # the running share of popped successors the costly rules kept
-
-        def judge(popped: list[tuple[float, float, int]]) -> list[tuple[float, float, int]]:
-            """The popped entries whose move the costly rules keep (judged once, together)."""
-            todo = [e[2] for e in popped if not checked[e[2]]]
-            if not todo:
-                return popped
-            moved = [keys[parent[n]] for n in todo]
-            ok = model.check(
-                moved,
-                [torso_of[parent[n]] for n in todo],
-                [keys[n][k[4] - 1] for n, k in zip(todo, moved, strict=True)],
-                rejected,
-            )
-            bad = set()
-            kept[0] = (1.0 - KEPT_RATE) * kept[0] + KEPT_RATE * float(ok.mean())
-            for n, good in zip(todo, ok.tolist(), strict=True):
-                checked[n] = good
-                if not good:
-                    bad.add(n)
-            return [e for e in popped if e[2] not in bad]
-
-        while heap:
-            # pop the open state of lowest f; once the search has stalled (no progress along
-            # the path for STALL_EXPANSIONS expansions: it is filling a plateau of f, where
-            # the order of the next few states hardly matters), up to `expand_batch` of them,
-            # scored together. While it makes progress, the best child is usually the next
-            # state, and a batch would mostly expand states plain A* never would
-            stalled = expansions - progress_at >= STALL_EXPANSIONS
-            if (
-                c.inflate_after
-                and inflation < c.max_inflation
-                and expansions - max(progress_at, inflated_at) >= c.inflate_after
-            ):
-                # stalled for inflate_after expansions: grow the heuristic's weight, re-key
-                inflation = min(inflation * c.inflate_factor, c.max_inflation)
-                inflated_at = expansions
-                heap = [(g_of[n] + inflation * h, h, n) for _, h, n in heap]
-                heapq.heapify(heap)
-            batch = c.expand_batch if stalled else 1
-            nids: list[int] = []
-            torsos = []
-            while heap and len(nids) < batch:
-                # the next few open entries (the costly rules judge unjudged ones together;
-                # those kept but not expanded now go back with the same key)
-                popped = []
-                want = max(batch - len(nids), c.check_ahead if model.lazy else 1)
-                while heap and len(popped) < want:
-                    entry = heapq.heappop(heap)
-                    if keys[entry[2]] not in closed:
-                        popped.append(entry)
-                for entry in judge(popped):
-                    nid = entry[2]
-                    key = keys[nid]
-                    if key in closed:
-                        continue
-                    if len(nids) >= batch:
-                        heapq.heappush(heap, entry)
-                        continue
-                    closed.add(key)
-                    torso = torso_of[nid] = model.torso(key)
-                    if (
-                        model.is_goal_turn(key)
-                        and heuristic.goal_error(torso.x, torso.y, torso.yaw) < c.goal_threshold
-                    ):
-                        return self._result(
-                            nid,
-                            keys,
-                            parent,
-                            g_of,
-                            scatter,
-                            expansions,
-                            t0,
-                            base,
-                            rejected,
-                            inflation,
-                        )
-                    if expansions >= c.max_expansions:
-                        raise fail(
-                            f"step search spent max_expansions={c.max_expansions} "
-                            "without reaching the goal",
-                            expansions,
-                        )
-                    if expansions % CLOCK_EVERY == 0 and time.thread_time() - cpu0 > c.max_time_s:
-                        raise fail(
-                            f"step search spent max_time_s={c.max_time_s} s of CPU time "
-                            "without reaching the goal",
-                            expansions,
-                        )
-                    expansions += 1
-                    nids.append(nid)
-                    torsos.append(torso)
-            if not nids:
-                break
-            parents = [keys[n] for n in nids]
-            # while the search makes progress, its successors wait to be judged until popped
-            # (most never are); once it stalls, most of them will be, and judging them all
-            # at once is the cheaper way (one vectorised pass for the batch's successors)
-            # ... and where the rules turn most popped ones down (a terrace's riser), the
-            # pops' judging costs more than judging every successor at once
-            lazy = model.lazy and not stalled and kept[0] >= LAZY_KEPT
-            succ = model.expand(parents, torsos, rejected, judge=not lazy)
-            for b, (s_t, torso) in enumerate(zip(succ.progress, torsos, strict=True)):
-                if s_t > furthest[0]:
-                    if s_t > furthest[0] + PROGRESS_M:
-                        progress_at = expansions
-                    furthest[:] = [s_t, torso.x, torso.y, nids[b]]
-            if not len(succ.landing):
-                continue
-            # the new states: the parent's key with the moved foot's index and the next turn
-            child_base = []
-            for key in parents:
-                k = list(key)
-                k[4] = model.next_leg(key)
-                child_base.append(k)
-            g_new = np.asarray([g_of[n] for n in nids])[succ.parent] + succ.step_cost
-            for b, ci, gi, hi in zip(
-                succ.parent.tolist(),
-                succ.landing.tolist(),
-                g_new.tolist(),
-                succ.h.tolist(),
-                strict=True,
-            ):
-                key = parents[b]
-                if banned_keys and key in banned_keys and (*key, ci) in banned:
-                    rejected["banned"] += 1
-                    continue
-                k2 = child_base[b]
-                k2[key[4] - 1] = ci
-                k2 = tuple(k2)
-                # (an unjudged move may yet be turned down: it keeps no better one out)
-                if k2 in closed or (not lazy and gi >= best_g.get(k2, math.inf)):
-                    continue
-                if not lazy:
-                    best_g[k2] = gi
-                keys.append(k2)
-                parent.append(nids[b])
-                g_of.append(gi)
-                checked.append(not lazy)
-                heapq.heappush(heap, (gi + inflation * hi, hi, len(keys) - 1))
-        raise fail(
-            f"step search ran out of states after {expansions} expansions: "
-            "the goal cannot be reached",
-            expansions,
-        )
+        key = (*map(int, idx0), first_leg)
+        search = StepSearch(c, model, heuristic, track, scatter.xyz, key, banned, (t0, cpu0))
+        goal_node = search.run()
+        return self._result(search, goal_node, scatter, base, t0)
 
     # ---- result -----------------------------------------------------------------------------
-    def _result(
-        self, nid, keys, parent, g_of, scatter, expansions, t0, base, rejected, inflation
-    ) -> FootstepPlan:
-        total_cost = g_of[nid]
-        chain = []
-        while nid >= 0:
-            chain.append(keys[nid])
-            nid = parent[nid]
-        chain.reverse()
+    def _result(self, search: StepSearch, nid: int, scatter, base, t0: float) -> FootstepPlan:
+        chain = search.chain(nid)
         indices = np.array([k[:4] for k in chain], dtype=np.int64)  # (s + 1, 4)
         legs = np.array([k[4] for k in chain[:-1]], dtype=np.int64)  # the limb each step moved
         stances = scatter.xyz[indices]  # (s + 1, 4, 3)
@@ -612,10 +415,10 @@ class AStarStepPlanner(StepPlanner):
             legs=legs,
             stances=stances[1:],
             indices=indices,
-            cost=float(total_cost),
-            expansions=expansions,
+            cost=float(search.g[nid]),
+            expansions=search.expansions,
             search_s=time.perf_counter() - t0,
             min_stability_margin_m=float(np.min(margin)),
-            rejections=dict(rejected),
-            inflation=inflation,
+            rejections=dict(search.rejected),
+            inflation=search.inflation,
         )

@@ -158,6 +158,14 @@ def test_unreachable_goal_ends_with_no_step_plan_inside_the_budget(robot, reach)
     assert 0 < failure.metrics["step_expansions"] <= 1500
     assert 0 < failure.metrics["step_search_s"] <= elapsed  # seconds, the search's own
     assert "goal" in failure.message
+    # where it stalled: short of the band, every foot of the stance it got furthest with
+    # before it (and whose turn it was there)
+    progress = failure.metrics["step_progress_m"]
+    assert 0.2 < progress < 1.5
+    assert f"it got {progress:.2f} m along the body path's" in failure.message
+    feet, leg = failure.metrics["step_stall"]
+    assert feet.shape == (4, 3) and np.all(feet[:, 0] < 1.5) and leg in (1, 2, 3, 4)
+    assert sum(failure.metrics["step_rejections"].values()) > 0
 
 
 def test_the_wall_clock_budget_ends_the_search(robot, reach):
