@@ -158,8 +158,10 @@ class BlocksWorld(RegionWorldGenerator):
     ) -> None:
         super().__init__(name, region, start, goal, seed)
         self.density = finite_number(density, "world.density")
-        if not 0 <= self.density <= 20:
-            raise ConfigError(f"world.density={density}: must be in [0, 20] blocks per m^2")
+        # (a small robot's course, scaled down, is dense: robosimian's 6 per m^2 at go1's
+        # scale, 0.44, is 31 per m^2)
+        if not 0 <= self.density <= 200:
+            raise ConfigError(f"world.density={density}: must be in [0, 200] blocks per m^2")
         self.sizes = (
             size_range(length, "world.length", 0.01, 5.0),
             size_range(width, "world.width", 0.01, 5.0),
