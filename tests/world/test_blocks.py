@@ -98,6 +98,7 @@ def test_block_footprint_is_its_rotated_rectangle():
     ("overrides", "key"),
     [
         ({"density": -1.0}, r"world\.density=-1"),
+        ({"density": 201.0}, r"world\.density=201\.0: must be in \[0, 200\]"),
         ({"height": [0.3, 0.1]}, r"world\.height=\[0\.3, 0\.1\]"),
         ({"length": [0.1]}, r"world\.length"),
         ({"width": [0.0, 0.2]}, r"world\.width"),
@@ -108,6 +109,25 @@ def test_block_footprint_is_its_rotated_rectangle():
 def test_bad_blocks_parameters_name_the_key(overrides, key):
     with pytest.raises(ConfigError, match=key):
         make_world("blocks", **overrides)
+
+
+def test_a_course_scaled_to_a_small_robot_keeps_its_block_count():
+    """robosimian's course at go1's scale (0.44: every length times it, the density over
+    its square) has the same number of blocks in a region a fifth the size."""
+    s = 0.44
+    small = world_generator(
+        "blocks",
+        region=[0.0, 0.0, 10.0 * s, 4.0 * s],
+        start=[1.5 * s, 2.0 * s, 0.0],
+        goal=[8.5 * s, 2.0 * s, 0.0],
+        density=6.0 / s**2,
+        height=[0.10 * s, 0.25 * s],
+        length=[0.1 * s, 0.9 * s],
+        width=[0.1 * s, 0.35 * s],
+        pose_clearance=1.2 * s,
+    )
+    assert small.count == pytest.approx(world_generator("blocks").count, abs=2)
+    assert max(b.height for b in small.blocks()) <= 0.25 * s
 
 
 def test_block_sides_stay_off_the_cell_lattices_and_both_ray_casters_agree():
