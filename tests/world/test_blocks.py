@@ -111,9 +111,10 @@ def test_bad_blocks_parameters_name_the_key(overrides, key):
         make_world("blocks", **overrides)
 
 
-def test_a_course_scaled_to_a_small_robot_keeps_its_block_count():
+def test_a_course_scaled_to_a_small_robot_is_dense_and_low():
     """robosimian's course at go1's scale (0.44: every length times it, the density over
-    its square) has the same number of blocks in a region a fifth the size."""
+    its square, 31 per m^2, above the old bound of 20): the density times the region grown
+    by 0.2 m each way (blocks spill past its sides), and blocks at most 0.11 m high."""
     s = 0.44
     small = world_generator(
         "blocks",
@@ -126,7 +127,7 @@ def test_a_course_scaled_to_a_small_robot_keeps_its_block_count():
         width=[0.1 * s, 0.35 * s],
         pose_clearance=1.2 * s,
     )
-    assert small.count == pytest.approx(world_generator("blocks").count, abs=2)
+    assert small.count == round(6.0 / s**2 * (10.0 * s + 0.4) * (4.0 * s + 0.4)) == 321
     assert max(b.height for b in small.blocks()) <= 0.25 * s
 
 
