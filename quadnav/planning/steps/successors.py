@@ -22,6 +22,11 @@ arithmetic, was the cost of scoring one state at a time). For each state:
 4. the step cost (Algorithm 6's hybrid parabola along and across the desired heading, the
    foothold cost, the stability hinge on the next swing's support triangle) and the
    heuristic of the estimated torso after the move.
+
+The costly rules of 3 (limb clearance, torso shift, torso pose) need neither the cost nor
+the heuristic, so with ``lazy`` (``lazy_checks``) ``expand(..., judge=False)`` leaves them
+out and the search calls ``check`` on the moves it pops: the same rules, on any set of
+(state, landing) moves.
 """
 
 from __future__ import annotations
