@@ -54,7 +54,10 @@ def inputs(world: str, overrides: list[str]):
     height = build(cfg.heightmap, HeightMapper, "heightmap").build(
         w, np.random.default_rng(int(cfg.seed))
     )
-    maps = terrain_maps(height, build(cfg.costmap, CostModel, "costmap"), **cfg.scatter)
+    spacing = cfg.scatter.granularity or robot.spec.foothold_spacing  # null: the robot's
+    maps = terrain_maps(
+        height, build(cfg.costmap, CostModel, "costmap"), spacing, cfg.scatter.max_cost
+    )
     path = build(cfg.planner.body, BodyPlanner, "planner/body").plan(
         maps, w.region, robot.spec.base_state, w.start, w.goal
     )

@@ -19,7 +19,8 @@ seed: 0
 
 # the scatter list of candidate footholds (report section 2.3)
 scatter:
-  granularity: 0.1   # metres between candidate footholds
+  granularity: null  # metres between candidate footholds; null = the robot's foothold_spacing
+                     # (robosimian 0.1 m; others 0.1 m scaled by nominal height / 0.65)
   max_cost: 0.9      # footholds above this (normalised) cost are left out
 
 # a run reaches the goal when the final torso is this close to it (metres)

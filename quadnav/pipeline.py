@@ -73,7 +73,7 @@ class RunSettings:
     seed: int = 0
     goal_tolerance_m: float = 0.2
     stop_after: str | None = None  # a stage of STAGES, or None for all of them
-    scatter_granularity: float = 0.1
+    scatter_granularity: float | None = None  # None: the robot's foothold_spacing
     scatter_max_cost: float = 0.9
     trace: TraceOptions = field(default_factory=TraceOptions)
     save_motion: bool = False  # plan.pkl also holds the whole motion
@@ -85,10 +85,17 @@ class RunSettings:
 
     def __post_init__(self) -> None:
         positive(self.goal_tolerance_m, "goal_tolerance_m", "metres")
-        positive(self.scatter_granularity, "scatter.granularity", "metres")
+        if self.scatter_granularity is not None:
+            positive(self.scatter_granularity, "scatter.granularity", "metres")
         number(self.scatter_max_cost, "scatter.max_cost", ge=0.0, le=1.0)
         if self.stop_after is not None:
             one_of(self.stop_after, "stop_after", STAGES)
+
+    def scatter_spacing(self, spec) -> float:
+        """The scatter list's granularity (m): ``scatter.granularity``, or with null the
+        robot's ``foothold_spacing`` (robosimian's 0.1 m scaled by its nominal height)."""
+        g = self.scatter_granularity
+        return float(spec.foothold_spacing if g is None else g)
 
 
 @dataclass
@@ -177,20 +184,22 @@ def _run_stage(
         state.robot = parts.robot()
     elif stage == "maps":
         t0 = time.perf_counter()
-        cached = _cached(settings, "maps", settings.cache_keys.get("maps"))
+        granularity = settings.scatter_spacing(state.robot.spec)
+        maps_key = settings.cache_keys.get("maps")
+        if maps_key is not None:  # (the config's key cannot know the robot's spacing)
+            maps_key = content_key("maps", [maps_key, granularity])
+        cached = _cached(settings, "maps", maps_key)
         if cached is not None:  # {"maps": TerrainMaps, "metrics": the mapper's columns}
             state.maps, metrics = cached["maps"], cached["metrics"]
             row["cache_hits"].append("maps")
         else:
             height = parts.heightmap.build(state.world, rng)
-            state.maps = terrain_maps(
-                height, parts.costmap, settings.scatter_granularity, settings.scatter_max_cost
-            )
+            state.maps = terrain_maps(height, parts.costmap, granularity, settings.scatter_max_cost)
             metrics = parts.heightmap.metrics()
             _store(
                 settings,
                 "maps",
-                settings.cache_keys.get("maps"),
+                maps_key,
                 {"maps": state.maps, "metrics": metrics},
             )
         row["map_build_s"] = time.perf_counter() - t0  # (the load time, on a cache hit)

@@ -29,9 +29,8 @@ def test_stages_called_one_by_one_match_the_whole_chain(tmp_path):
         # the same generator, seeded the same way, in the same order as quadnav.pipeline
         rng = np.random.default_rng(settings.seed)
         height = parts.heightmap.build(world, rng)
-        maps = terrain_maps(
-            height, parts.costmap, settings.scatter_granularity, settings.scatter_max_cost
-        )
+        spacing = settings.scatter_spacing(robot.spec)  # scatter.granularity, or the robot's
+        maps = terrain_maps(height, parts.costmap, spacing, settings.scatter_max_cost)
         body = parts.body.plan(maps, world.region, robot.spec.base_state, world.start, world.goal)
         steps = parts.steps.plan(maps, body, robot.spec, robot.reach, world.start, world.goal)
     finally:

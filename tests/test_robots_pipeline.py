@@ -48,15 +48,23 @@ def test_each_robot_climbs_the_ramp(robot, tmp_path):
     # the robot's own dL: no step longer than it plus the foothold grid's spacing (0.5 m of
     # path at robosimian's 0.175 m would be ~3 cycles for every robot)
     dl = load_robot_file(robot).spec.step_length
-    assert row["n_steps"] >= 4 * 0.5 / (dl + float(cfg.scatter.granularity))
+    spacing = cfg.scatter.granularity or load_robot_file(robot).spec.foothold_spacing
+    walked = 0.5 - cfg.planner.steps.goal_threshold  # the walk may end this short of the goal
+    assert row["n_steps"] >= 4 * walked / (dl + float(spacing))
 
 
 def test_robot_scaled_defaults_keep_the_reports_numbers_for_robosimian():
     spec = load_robot_file("robosimian").spec
     assert (spec.step_length, spec.stability_target, spec.step_height) == (0.175, 0.25, 0.12)
+    assert (spec.foothold_spacing, spec.limb_clearance) == (0.1, 0.02)
     cfg = compose([])
     assert cfg.planner.steps.dl is None and cfg.planner.steps.stability_target_m is None
     assert cfg.gait.step_height is None
+    assert cfg.scatter.granularity is None and cfg.planner.steps.limb_clearance_m is None
+    # a smaller robot's lengths scale with its nominal height (a1: 0.269 m)
+    a1 = load_robot_file("a1").spec
+    assert a1.foothold_spacing == pytest.approx(0.1 * 0.269 / 0.65)
+    assert a1.limb_clearance == pytest.approx(0.02 * 0.269 / 0.65)
 
 
 def test_estimated_torso_of_an_off_centre_base_state_is_the_torso():

@@ -65,8 +65,11 @@ def test_each_standard_robot_walks_flat_ground_cleanly(robot, tmp_path):
     assert row["self_collision_s"] == 0 and row["env_collision_s"] == 0
     assert row["min_stability_margin_m"] > 0
     spec = load_robot_file(robot).spec
-    # the robot's own dL: 0.5 m takes at least one full cycle per dL (plus grid rounding)
-    assert row["n_steps"] >= 4 * 0.5 / (spec.step_length + float(cfg.scatter.granularity))
+    # the robot's own dL: the 0.5 m walked, less the step planner's goal threshold, takes
+    # at least one full cycle per dL plus the footholds' spacing (the grid's rounding)
+    spacing = cfg.scatter.granularity or spec.foothold_spacing  # null: the robot's
+    walked = 0.5 - cfg.planner.steps.goal_threshold
+    assert row["n_steps"] >= 4 * walked / (spec.step_length + float(spacing))
     # the trace is of this robot: its joints in /joint_states, its feet among the /tf frames
     last = _last_messages(tmp_path / "run" / "trace.mcap", [TF[0], JOINT_STATES[0]])
     joints = [j.name for j in last[JOINT_STATES[0]].joints]

@@ -16,6 +16,6 @@ planner:
     turn_limit: false            # ... at the body path's heading, however sharp its turn
     heuristic: report            # Algorithm 7's distance to the goal
     h_step_cost: false           # ... with the plain heuristic weight
-    limb_clearance_m: null       # footholds are not checked against the limbs standing on them
+    limb_clearance_m: false      # footholds are not checked against the limbs standing on them
     pose_check: false            # no torso pose check (it needs the torso-shift check's region anyway)
     inflate_after: 0             # plain A*: the heuristic's weight never grows when the search stalls

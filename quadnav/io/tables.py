@@ -388,8 +388,8 @@ BEYOND_REPORT = (
     ("body planner's exact cost-to-go heuristic", "planner.body.heuristic=auto", "report"),
     (
         "step planner's limb clearance (a planted shin clears the faces beside its foot)",
-        "planner.steps.limb_clearance_m=0.02",
-        "null",
+        "planner.steps.limb_clearance_m=null",
+        "false",
     ),
     (
         "step planner's torso pose check (some torso height serves each step)",

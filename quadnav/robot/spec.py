@@ -50,6 +50,8 @@ class RobotSpec:
     step_height: float | None = None  # the crawl's swing apex above the chord (m); robosimian 0.12
     vertical_range: float | None = None  # crawl torso rotation: foot's vertical range (m); 0.25
     support_margin: float | None = None  # crawl: support triangle shrunk by this (m); 0.05
+    foothold_spacing: float | None = None  # the scatter list's granularity (m); robosimian 0.1
+    limb_clearance: float | None = None  # step planner: a planted limb clears faces by (m); 0.02
 
     def __post_init__(self) -> None:
         for key, value in _scaled(self).items():
@@ -84,9 +86,10 @@ def square_stance_margin(base_state: np.ndarray) -> float:
 
 def _scaled(spec: RobotSpec) -> dict[str, float]:
     """Robosimian's values (the report's) scaled to another robot, for specs that omit them:
-    dL, the swing apex and the vertical range by the nominal height (0.175, 0.12 and 0.25 at
-    0.65 m), the stability target and the crawl's support shrink by the base state's support
-    margin (0.25 and 0.05 of robosimian's 0.30)."""
+    dL, the swing apex, the vertical range, the footholds' spacing and the limb clearance by
+    the nominal height (0.175, 0.12, 0.25, 0.1 and 0.02 at 0.65 m), the stability target and
+    the crawl's support shrink by the base state's support margin (0.25 and 0.05 of
+    robosimian's 0.30)."""
     h = float(spec.nominal_height)
     return {
         "step_length": 0.175 / 0.65 * h,
@@ -94,6 +97,8 @@ def _scaled(spec: RobotSpec) -> dict[str, float]:
         "step_height": 0.12 / 0.65 * h,
         "vertical_range": 0.25 / 0.65 * h,
         "support_margin": 0.05 / 0.30 * square_stance_margin(spec.base_state),
+        "foothold_spacing": 0.1 / 0.65 * h,
+        "limb_clearance": 0.02 / 0.65 * h,
     }
 
 

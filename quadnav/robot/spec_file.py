@@ -17,7 +17,9 @@ A spec file looks like::
     stability_target: 0.25         # nulls: dL, the step planner's margin target, the swing apex;
     step_height: 0.12              # missing ones are robosimian's scaled to the robot (spec.py)
     vertical_range: 0.25           # (and the crawl torso rotation's vertical foot range,
-    support_margin: 0.05           # and the crawl's support-triangle shrink)
+    support_margin: 0.05           # the crawl's support-triangle shrink, the scatter list's
+    foothold_spacing: 0.1          # granularity, and the margin by which a planted limb
+    limb_clearance: 0.02           # clears the terrain)
 
 Every problem is an ``InputError`` naming the file and the key.
 """
@@ -38,7 +40,15 @@ from quadnav.robot.spec import LimbSpec, RobotSpec
 from quadnav.robot.urdf import MOVABLE, Urdf, read_urdf
 
 # optional lengths (m) the planner and gait configs take when theirs are null
-SCALE_KEYS = ("step_length", "stability_target", "step_height", "vertical_range", "support_margin")
+SCALE_KEYS = (
+    "step_length",
+    "stability_target",
+    "step_height",
+    "vertical_range",
+    "support_margin",
+    "foothold_spacing",
+    "limb_clearance",
+)
 
 
 @dataclass(eq=False)

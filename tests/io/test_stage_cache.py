@@ -4,6 +4,7 @@ when corrupt, and keyed by everything that made them."""
 from __future__ import annotations
 
 import numpy as np
+import pytest
 
 from quadnav.app.runner import run
 from quadnav.io.stage_cache import StageCache, content_key, source_digest
@@ -39,6 +40,28 @@ def test_an_earlier_stage_change_misses(cfg_factory, tmp_path):
     assert resolution["cache_hits"] == []
     body = _run(cfg_factory, tmp_path, "c", f"cache={cache}", "planner.body.w_turn=0.0")
     assert body["cache_hits"] == ["maps"]  # the maps are the same; the body planner is not
+
+
+def test_the_robots_foothold_spacing_is_part_of_the_maps_key(cfg_factory, tmp_path):
+    """With ``scatter.granularity: null`` the scatter list's spacing is the robot's: a1's maps
+    (0.041 m) are not robosimian's (0.1 m), though the config's maps keys are the same; an
+    explicit spacing is the same for both robots, and a1 then reuses robosimian's maps."""
+    from quadnav.io import pickles
+
+    cache = tmp_path / "shared"
+    stop = "stop_after=maps"
+    big = _run(cfg_factory, tmp_path, "big", f"cache={cache}", stop)
+    small = _run(cfg_factory, tmp_path, "small", f"cache={cache}", stop, "robot=a1")
+    assert big["cache_hits"] == [] and small["cache_hits"] == []
+
+    def spacing(name: str) -> float:
+        return pickles.load(tmp_path / name / "maps" / "scatter.pkl").granularity
+
+    assert spacing("big") == 0.1 and spacing("small") == pytest.approx(0.1 / 0.65 * 0.269)
+    fixed = [f"cache={cache}", stop, "scatter.granularity=0.1"]
+    _run(cfg_factory, tmp_path, "big2", *fixed)
+    again = _run(cfg_factory, tmp_path, "small2", *fixed, "robot=a1")
+    assert again["cache_hits"] == ["maps"]
 
 
 def test_a_corrupt_entry_is_rebuilt_not_trusted(cfg_factory, tmp_path, caplog):

@@ -41,10 +41,11 @@ shift_3d: true           # 3-D reach in that check: each range circle shrunk by 
                          # false = circles at nominal height on flat ground (a foot 0.25 m below the others still fits)
 shift_max_tilt_rad: 0.35 # the torso tilts this far towards the plane of its feet (radians, [0, pi/2)): the rest of the
                          # plane's tilt counts as vertical offset; keep it equal to gait.rotation.max_tilt_rad
-limb_clearance_m: 0.02   # a foothold is kept only when the limb standing there (shin, knee, ankle: the robot's
+limb_clearance_m: null   # a foothold is kept only when the limb standing there (shin, knee, ankle: the robot's
                          # limb underside, robot/limb_underside.py, at the torso's height and pitch over that foot)
                          # clears the terrain around it by this much (metres); a shin leans out over a block beside
-                         # its foot, a rear knee drops over a riser as the torso pitches up. null turns the check off
+                         # its foot, a rear knee drops over a riser as the torso pitches up. null = the robot's
+                         # limb_clearance (robosimian 0.02 m; others scaled by nominal height); false turns it off
 pose_check: true         # a step is kept only when some torso height serves it (planning/steps/pose_check.py): over
                          # the shift region's centre, tilted to the plane of the feet, every limb of the step's waypoint
                          # (the four feet, the landing, the swing's corners) inside its reach band by pose_slack_m and

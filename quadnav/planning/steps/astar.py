@@ -34,11 +34,13 @@ Where the search departs from the report (each departure has a switch):
   limb's range, and the IK fails for a step or two (373 IK failures on
   ``world=fractal seed=1``, 0 with it). A finite ``w_shift`` makes such a move cost that
   much instead of forbidding it.
-- **Limb clearance** (new; ``limb_clearance_m: null`` turns it off): the limb standing on a
-  foothold must clear the terrain around it (``limb_clearance.py``), at the torso height and
-  pitch the plane of the step's feet gives it (a rear knee drops over its foot as the torso
-  pitches up a terrace). It runs before the torso shift: the cheaper test, it turns down as
-  many candidates (the plan is the same in either order).
+- **Limb clearance** (new; ``limb_clearance_m: false`` turns it off; null, the default,
+  takes the robot's margin: 0.02 m for robosimian, scaled by nominal height for the
+  others): the limb standing on a foothold must clear the terrain around it
+  (``limb_clearance.py``), at the torso height and pitch the plane of the step's feet
+  gives it (a rear knee drops over its foot as the torso pitches up a terrace). It runs
+  before the torso shift: the cheaper test, it turns down as many candidates (the plan is
+  the same in either order).
 - **Torso pose** (new; ``pose_check: false`` turns it off): some torso height must serve
   the step the way the gait will ask (``pose_check.PoseCheck``): over the centre of the
   shift region, tilted to the plane of the feet, every limb of the step's waypoint inside
@@ -164,7 +166,7 @@ class AStarStepPlannerConfig:
     shift_reach_margin_m: float = 0.03
     shift_3d: bool = True
     shift_max_tilt_rad: float = 0.35
-    limb_clearance_m: float | None = 0.02
+    limb_clearance_m: float | bool | None = None  # None: the robot's; false: off
     pose_check: bool = True
     pose_slack_m: float | None = None  # None: pose_check.SERVE_SLACK, scaled to the robot
     max_start_snap_m: float = 0.2
@@ -282,9 +284,13 @@ class AStarStepPlanner(StepPlanner):
         if c.stability_target_m is not None:
             t = c.stability_target_m
             need("stability_target_m", number(t) and t >= 0, "must be >= 0 (metres) or null")
-        if c.limb_clearance_m is not None:
-            v = c.limb_clearance_m
-            need("limb_clearance_m", number(v) and v >= 0, "must be >= 0 (metres) or null (off)")
+        v = c.limb_clearance_m
+        if v is not None and v is not False:
+            need(
+                "limb_clearance_m",
+                number(v) and not isinstance(v, bool) and v >= 0,
+                "must be >= 0 (metres), null for the robot's, or false (off)",
+            )
         if c.pose_slack_m is not None:
             need(
                 "pose_slack_m",

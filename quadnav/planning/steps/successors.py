@@ -144,9 +144,14 @@ class StepModel:
         )
         self.radius = np.array(successor_radius(c, reach))
         self._samples: dict[tuple[int, int, int], tuple[np.ndarray, np.ndarray]] = {}
+        margin = c.limb_clearance_m  # false: off; null: the robot's
         self.clearance = (
-            LimbClearance(maps.height, reach.underside, c.limb_clearance_m)
-            if c.limb_clearance_m is not None and reach.underside is not None
+            LimbClearance(
+                maps.height,
+                reach.underside,
+                float(robot.limb_clearance if margin is None else margin),
+            )
+            if margin is not False and reach.underside is not None
             else None
         )
         # the gait's own question of a kept step: does some torso height serve it? (needs the

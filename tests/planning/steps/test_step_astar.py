@@ -224,6 +224,8 @@ def test_the_plan_is_deterministic(flat, robot, reach):
         ({"inflate_after": -1}, "planner.steps.inflate_after=-1"),
         ({"lazy_checks": "yes"}, "planner.steps.lazy_checks=yes"),
         ({"check_ahead": 0}, "planner.steps.check_ahead=0"),
+        ({"limb_clearance_m": -0.01}, "planner.steps.limb_clearance_m=-0.01"),
+        ({"limb_clearance_m": True}, "planner.steps.limb_clearance_m=True"),
         ({"w_typo": 1.0}, "unknown parameter"),
     ],
 )

@@ -45,7 +45,9 @@ class Inputs:
         height = build(cfg.heightmap, HeightMapper, "heightmap").build(
             self.world, np.random.default_rng(0)
         )
-        self.maps = terrain_maps(height, build(cfg.costmap, CostModel, "costmap"), **cfg.scatter)
+        self.spacing = cfg.scatter.granularity or self.robot.spec.foothold_spacing  # null: robot's
+        cost = build(cfg.costmap, CostModel, "costmap")
+        self.maps = terrain_maps(height, cost, self.spacing, cfg.scatter.max_cost)
         body = build(cfg.planner.body, BodyPlanner, "planner/body")
         self.path = body.plan(
             self.maps,
@@ -100,7 +102,7 @@ def test_flat_world_steps_are_about_dl():
         plan.targets[:, :2] - before[np.arange(plan.n_steps), plan.legs - 1, :2], axis=1
     )
     dl = inputs.cfg.planner.steps.dl or inputs.robot.spec.step_length  # null: the robot's dL
-    assert np.all(np.abs(lengths - dl) <= inputs.cfg.scatter.granularity), lengths
+    assert np.all(np.abs(lengths - dl) <= inputs.spacing), lengths
 
 
 def test_obstacle_world_puts_no_foot_on_an_obstacle():
@@ -211,6 +213,26 @@ def test_the_plain_reference_plans_the_same_steps(height):
     assert one.rejections["torso_shift"] > 0 and one.rejections["torso_pose"] > 0
     if height > 0.3:
         assert one.rejections["limb_clearance"] > 0 and one.rejections["torso_pose"] > 100
+
+
+def test_the_limb_clearance_margin_is_the_robots_unless_set_and_false_turns_it_off():
+    """On a 0.35 m step (where the limb clearance turns footholds down): null plans what the
+    robot's own margin (robosimian's 0.02 m) plans, a wider margin turns more down, and
+    false turns none down."""
+    inputs = Inputs("step", "world.step_height=0.35")
+    params = {k: v for k, v in inputs.cfg.planner.steps.items() if k != "_target_"}
+    params["max_time_s"] = 1e6
+    assert params["limb_clearance_m"] is None and inputs.robot.spec.limb_clearance == 0.02
+
+    def plan(margin):
+        return inputs.plan(AStarStepPlanner(**{**params, "limb_clearance_m": margin}))
+
+    default, explicit, wide, off = plan(None), plan(0.02), plan(0.06), plan(False)
+    np.testing.assert_array_equal(default.indices, explicit.indices)
+    assert default.rejections == explicit.rejections
+    assert default.rejections["limb_clearance"] > 0
+    assert wide.rejections["limb_clearance"] > default.rejections["limb_clearance"]
+    assert off.rejections["limb_clearance"] == 0
 
 
 @pytest.mark.parametrize("world", ["step", "terraces"])
