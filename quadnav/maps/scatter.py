@@ -77,8 +77,17 @@ def build_scatter(
     The grid starts at the map's origin, so footholds sit on cell centres when the
     granularity is a multiple of the resolution.
     """
-    if not (np.isfinite(granularity) and granularity > 0):
-        raise ConfigError(f"scatter.granularity={granularity}: must be > 0 (metres)")
+    # (None is the config's null, which the pipeline resolves to the robot's spacing first)
+    if not (
+        isinstance(granularity, int | float)
+        and not isinstance(granularity, bool)
+        and np.isfinite(granularity)
+        and granularity > 0
+    ):
+        raise ConfigError(
+            f"scatter.granularity={granularity}: must be > 0 (metres); null is the robot's "
+            "foothold_spacing, resolved by RunSettings.scatter_spacing"
+        )
     xmin, ymin, xmax, ymax = height.bounds
     xs = xmin + granularity * np.arange(int(np.floor((xmax - xmin) / granularity + 1e-9)) + 1)
     ys = ymin + granularity * np.arange(int(np.floor((ymax - ymin) / granularity + 1e-9)) + 1)

@@ -35,8 +35,11 @@ def test_scatter_leaves_out_unknown_and_costly_cells():
 
 def test_scatter_granularity_must_be_positive():
     height, cost = maps()
-    with pytest.raises(ConfigError, match=r"scatter\.granularity"):
+    with pytest.raises(ConfigError, match=r"scatter\.granularity=0\.0: must be > 0"):
         build_scatter(height, cost, granularity=0.0)
+    # the config's null, not resolved to the robot's spacing first: one clear message
+    with pytest.raises(ConfigError, match=r"scatter\.granularity=None: .*scatter_spacing"):
+        build_scatter(height, cost, granularity=None)
 
 
 def test_radius_and_nearest_queries():
