@@ -63,7 +63,7 @@ def settings_of(cfg: DictConfig) -> pipeline.RunSettings:
         seed=int(cfg.seed),
         goal_tolerance_m=cfg.goal_tolerance_m,
         stop_after=cfg.get("stop_after"),
-        scatter_granularity=scatter.get("granularity", 0.1),
+        scatter_granularity=scatter.get("granularity"),  # null: the robot's spacing
         scatter_max_cost=scatter.get("max_cost", 0.9),
         trace=TraceOptions.from_mapping(None if trace is None else dict(trace)),
         save_motion=bool(cfg.get("save_motion", False)),
