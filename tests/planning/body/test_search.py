@@ -60,6 +60,19 @@ def test_an_exact_heuristic_expands_only_the_path():
     assert r.path == [0, 1, 2, 7, 8, 9] and r.expansions == 5
 
 
+def test_of_two_equal_paths_the_first_found_is_kept():
+    """A diamond 0 -> 1 -> 3 and 0 -> 2 -> 3, every move cost 1: both reach 3 at cost 2. 1
+    is expanded first (ties in f and h go to the smaller id) and gives 3 its parent; 2's
+    equal cost does not take it over, so the path is 0, 1, 3."""
+    sink = 4
+    offsets = [[1, 2], [2, sink - 1], [1, sink - 2], [sink - 3, sink - 3], [0, 0]]
+    costs = [[1.0, 1.0], [1.0, 0.0], [1.0, 0.0], [0.0, 0.0], [0.0, 0.0]]
+    entry = np.array([0.0, 0.0, 0.0, 0.0, np.inf])
+    moves = LatticeMoves(offsets, costs, entry, group=1)
+    r = astar(0, moves, np.zeros(5), lambda s: s == 3, n_states=5)
+    assert r.path == [0, 1, 3] and r.cost == 2.0
+
+
 def grid(nx: int, ny: int):
     """A 4-connected nx x ny grid with a one-cell inf border; moves cost 0.5, entering a
     cell its entry cost (1 by default)."""
