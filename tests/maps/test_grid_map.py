@@ -69,10 +69,14 @@ def test_layers_and_equality():
     grid = linear_map()
     two = grid.with_data(np.stack([grid.data, -grid.data], axis=-1), name="g", layers=("x", "y"))
     assert two.layer("y").data == pytest.approx(-grid.data)
+    # a layer is a 2-D map of its own, named after the map and the layer, on the same cells
+    y = two.layer("y")
+    assert (y.name, y.layers, y.resolution) == ("g.y", (), grid.resolution)
+    assert tuple(y.origin) == tuple(grid.origin)
     assert float(two.value_at(2.0, 0.0, layer="x")) == pytest.approx(4.5)
     with pytest.raises(ValueError, match="name one with layer"):
         two.value_at(2.0, 0.0)
-    with pytest.raises(KeyError):
+    with pytest.raises(KeyError, match=r"map 'g' has no layer 'z'; it has \('x', 'y'\)"):
         two.layer("z")
     assert grid == linear_map()
     assert grid != grid.with_data(grid.data + 1e-9)

@@ -51,6 +51,10 @@ def test_radius_and_nearest_queries():
     d, i = s.nearest(np.array([[0.9, 0.1], [0.1, 0.9]]))
     assert i.tolist() == [1, 2] and d == pytest.approx([np.hypot(0.1, 0.1)] * 2)
     assert len(ScatterList(np.zeros((0, 4)), 0.1).within([0, 0], 1.0)) == 0
+    # no foothold in reach: still an index array (an empty float array indexes nothing)
+    none = s.within([5.0, 5.0], 0.1)
+    assert none.dtype == np.int64 and none.shape == (0,)
+    assert s.xyz[none].shape == (0, 3)
 
 
 def test_scatter_pickle_round_trip_rebuilds_the_tree(tmp_path):
