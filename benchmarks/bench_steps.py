@@ -31,6 +31,7 @@ from quadnav.app.config import build, compose
 from quadnav.errors import StageFailure
 from quadnav.maps.cost import CostModel
 from quadnav.maps.height import HeightMapper
+from quadnav.maps.scatter import foothold_spacing
 from quadnav.maps.terrain import terrain_maps
 from quadnav.planning.body.base import BodyPlanner
 from quadnav.planning.steps.astar import AStarStepPlanner
@@ -54,7 +55,7 @@ def inputs(world: str, overrides: list[str]):
     height = build(cfg.heightmap, HeightMapper, "heightmap").build(
         w, np.random.default_rng(int(cfg.seed))
     )
-    spacing = cfg.scatter.granularity or robot.spec.foothold_spacing  # null: the robot's
+    spacing = foothold_spacing(cfg.scatter.granularity, robot.spec)  # null: the robot's
     maps = terrain_maps(
         height, build(cfg.costmap, CostModel, "costmap"), spacing, cfg.scatter.max_cost
     )

@@ -33,6 +33,7 @@ from quadnav.io.stage_cache import StageCache, content_key
 from quadnav.io.trace_options import TraceOptions
 from quadnav.maps.cost import CostModel
 from quadnav.maps.height import HeightMapper
+from quadnav.maps.scatter import foothold_spacing
 from quadnav.maps.terrain import TerrainMaps, terrain_maps
 from quadnav.planning.body.base import BodyPath, BodyPlanner
 from quadnav.planning.steps.base import FootstepPlan, StepPlanner
@@ -94,8 +95,7 @@ class RunSettings:
     def scatter_spacing(self, spec) -> float:
         """The scatter list's granularity (m): ``scatter.granularity``, or with null the
         robot's ``foothold_spacing`` (robosimian's 0.1 m scaled by its nominal height)."""
-        g = self.scatter_granularity
-        return float(spec.foothold_spacing if g is None else g)
+        return foothold_spacing(self.scatter_granularity, spec)
 
 
 @dataclass

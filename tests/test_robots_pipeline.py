@@ -13,6 +13,7 @@ import pytest
 
 from quadnav.app import runner
 from quadnav.app.config import compose
+from quadnav.maps.scatter import foothold_spacing
 from quadnav.planning.steps.torso_estimate import base_state_feet, estimate_torso
 from quadnav.robot.spec_file import load_robot_file
 
@@ -48,7 +49,7 @@ def test_each_robot_climbs_the_ramp(robot, tmp_path):
     # the robot's own dL: no step longer than it plus the foothold grid's spacing (0.5 m of
     # path at robosimian's 0.175 m would be ~3 cycles for every robot)
     dl = load_robot_file(robot).spec.step_length
-    spacing = cfg.scatter.granularity or load_robot_file(robot).spec.foothold_spacing
+    spacing = foothold_spacing(cfg.scatter.granularity, load_robot_file(robot).spec)
     walked = 0.5 - cfg.planner.steps.goal_threshold  # the walk may end this short of the goal
     assert row["n_steps"] >= 4 * walked / (dl + float(spacing))
 

@@ -22,6 +22,7 @@ from quadnav.app import runner
 from quadnav.app.config import build, compose
 from quadnav.errors import MissingDependency
 from quadnav.io.trace_topics import JOINT_STATES, TF
+from quadnav.maps.scatter import foothold_spacing
 from quadnav.robot.model import RobotModel
 from quadnav.robot.spec_file import load_robot_file
 
@@ -67,7 +68,7 @@ def test_each_standard_robot_walks_flat_ground_cleanly(robot, tmp_path):
     spec = load_robot_file(robot).spec
     # the robot's own dL: the 0.5 m walked, less the step planner's goal threshold, takes
     # at least one full cycle per dL plus the footholds' spacing (the grid's rounding)
-    spacing = cfg.scatter.granularity or spec.foothold_spacing  # null: the robot's
+    spacing = foothold_spacing(cfg.scatter.granularity, spec)  # null: the robot's
     walked = 0.5 - cfg.planner.steps.goal_threshold
     assert row["n_steps"] >= 4 * walked / (spec.step_length + float(spacing))
     # the trace is of this robot: its joints in /joint_states, its feet among the /tf frames

@@ -69,6 +69,12 @@ class ScatterList:
     __hash__ = None  # type: ignore[assignment]
 
 
+def foothold_spacing(granularity: float | None, spec) -> float:
+    """The scatter list's granularity (m): ``scatter.granularity``, or with its null the
+    robot's ``foothold_spacing`` (``RobotSpec``: robosimian's 0.1 m scaled by nominal height)."""
+    return float(spec.foothold_spacing if granularity is None else granularity)
+
+
 def build_scatter(
     height: GridMap, cost: GridMap, granularity: float = 0.1, max_cost: float = 0.9
 ) -> ScatterList:

@@ -13,6 +13,7 @@ from quadnav.errors import StageFailure
 from quadnav.gait.support_region import fit_torso_xy_yaw, torso_target
 from quadnav.maps.cost import CostModel
 from quadnav.maps.height import HeightMapper
+from quadnav.maps.scatter import foothold_spacing
 from quadnav.maps.terrain import terrain_maps
 from quadnav.planning.body.base import BodyPlanner
 from quadnav.planning.steps.astar import AStarStepPlanner
@@ -45,7 +46,7 @@ class Inputs:
         height = build(cfg.heightmap, HeightMapper, "heightmap").build(
             self.world, np.random.default_rng(0)
         )
-        self.spacing = cfg.scatter.granularity or self.robot.spec.foothold_spacing  # null: robot's
+        self.spacing = foothold_spacing(cfg.scatter.granularity, self.robot.spec)
         cost = build(cfg.costmap, CostModel, "costmap")
         self.maps = terrain_maps(height, cost, self.spacing, cfg.scatter.max_cost)
         body = build(cfg.planner.body, BodyPlanner, "planner/body")
