@@ -10,6 +10,8 @@ reduce: max                # per-cell height: max, percentile (robust max), near
 percentile: 95.0           # reduce=percentile: which percentile of the cell's z values
 min_points: 1              # cells with fewer points are unobserved (NaN)
 max_hole_cells: 16         # unseen islands up to this many cells are filled from the nearest observed cell; larger stay NaN
+max_gap_cells: 4           # unseen strips up to this many cells wide between observed cells are filled the same way: the
+                           # dropped pixels along a depth edge (a riser) leave such a strip across the whole map
 noise_sigma: 0.0           # camera: Gaussian range noise (metres)
 dropout: 0.0               # camera: fraction of depth pixels lost at random, in [0, 1)
 max_surface_slope_deg: 80.0  # camera: points on surfaces steeper than this (walls, depth edges) are dropped; 90 keeps all

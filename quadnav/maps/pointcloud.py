@@ -140,22 +140,41 @@ def bin_points(
     return heights.reshape(ny, nx), count_map.reshape(ny, nx)
 
 
-def fill_small_holes(heights: np.ndarray, max_hole_cells: int) -> tuple[np.ndarray, int]:
-    """Fill NaN islands of at most ``max_hole_cells`` cells from their nearest observed cell.
+def fill_small_holes(
+    heights: np.ndarray, max_hole_cells: int, max_gap_cells: int = 0
+) -> tuple[np.ndarray, int]:
+    """Fill NaN islands of at most ``max_hole_cells`` cells, and NaN strips at most
+    ``max_gap_cells`` wide between observed cells, from their nearest observed cell.
 
-    Larger unseen regions (and unseen regions touching the map border, which are outside
-    the sensor's view rather than holes in it) stay NaN. Returns the map and the cells filled.
+    The strips are a depth camera's along every height edge: the pixels within the normal's
+    baseline of a depth jump have a steep normal and are dropped, so each riser leaves an
+    unseen line a few cells wide across the whole map. It touches the border and is larger
+    than any island, yet it hides nothing a foot could stand on, and left unknown it cuts
+    the map in two (the body planner then finds the goal cut off on every terrace layout).
+    A strip is what the observed cells' morphological closing (a square of ``max_gap_cells
+    + 1`` cells) covers: it bridges gaps up to that width and does not grow into a wider
+    unseen region. Larger unseen regions, and islands touching the map border (outside the
+    sensor's view rather than holes in it), stay NaN. Returns the map and the cells filled.
     """
     unseen = np.isnan(heights)
-    if max_hole_cells <= 0 or not unseen.any() or unseen.all():
+    if (max_hole_cells <= 0 and max_gap_cells <= 0) or not unseen.any() or unseen.all():
         return heights, 0
-    labels, n = ndimage.label(unseen)
-    sizes = np.bincount(labels.ravel(), minlength=n + 1)
-    border = np.unique(np.r_[labels[0], labels[-1], labels[:, 0], labels[:, -1]])
-    small = sizes <= max_hole_cells
-    small[0] = False
-    small[border] = False
-    fill = small[labels]
+    fill = np.zeros_like(unseen)
+    if max_hole_cells > 0:
+        labels, n = ndimage.label(unseen)
+        sizes = np.bincount(labels.ravel(), minlength=n + 1)
+        border = np.unique(np.r_[labels[0], labels[-1], labels[:, 0], labels[:, -1]])
+        small = sizes <= max_hole_cells
+        small[0] = False
+        small[border] = False
+        fill |= small[labels]
+    if max_gap_cells > 0:
+        # padded by repeating the edge: a strip that runs off the map is closed up to the
+        # border, and an unseen region along the border is not taken for a gap
+        g = int(max_gap_cells)
+        padded = np.pad(~unseen, g + 1, mode="edge")
+        closed = ndimage.binary_closing(padded, structure=np.ones((g + 1, g + 1), dtype=bool))
+        fill |= unseen & closed[g + 1 : -(g + 1), g + 1 : -(g + 1)]
     if not fill.any():
         return heights, 0
     _, (iy, ix) = ndimage.distance_transform_edt(unseen, return_distances=True, return_indices=True)
@@ -184,6 +203,7 @@ class PointCloudHeightMapper(HeightMapper):
         percentile: float = 95.0,
         min_points: int = 1,
         max_hole_cells: int = 16,
+        max_gap_cells: int = 4,
         noise_sigma: float = 0.0,
         dropout: float = 0.0,
         max_surface_slope_deg: float = 80.0,
@@ -221,7 +241,12 @@ class PointCloudHeightMapper(HeightMapper):
         self.views = [self._parse_view(i, v) for i, v in enumerate(views or [])]
         self.source, self.path, self.nan_policy = source, path, nan_policy
         self.reduce, self.percentile, self.min_points = reduce, float(percentile), int(min_points)
-        self.max_hole_cells = int(max_hole_cells)
+        if int(max_hole_cells) < 0 or int(max_gap_cells) < 0:
+            raise ConfigError(
+                f"heightmap.max_hole_cells={max_hole_cells}, max_gap_cells={max_gap_cells}: "
+                "must be >= 0 (0 fills none)"
+            )
+        self.max_hole_cells, self.max_gap_cells = int(max_hole_cells), int(max_gap_cells)
         self.noise_sigma, self.dropout = float(noise_sigma), float(dropout)
         if not 0.0 < max_surface_slope_deg <= 90.0:
             raise ConfigError(
@@ -268,7 +293,7 @@ class PointCloudHeightMapper(HeightMapper):
                 f"{what}: none of its {len(points)} points lie inside "
                 f"world.region={list(world.region)}"
             )
-        heights, n_filled = fill_small_holes(heights, self.max_hole_cells)
+        heights, n_filled = fill_small_holes(heights, self.max_hole_cells, self.max_gap_cells)
         height = grid.with_data(heights)
         self._metrics = {
             "observed_fraction": float(observed.mean()),

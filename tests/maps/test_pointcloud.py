@@ -122,6 +122,7 @@ def test_missing_malformed_and_out_of_region_files(tmp_path):
         ({"reduce": "mean"}, "heightmap.reduce"),
         ({"dropout": 1.0}, "heightmap.dropout"),
         ({"noise_sigma": -0.1}, "heightmap.noise_sigma"),
+        ({"max_gap_cells": -1}, "heightmap.max_hole_cells"),
         ({"camera": {"near": 2.0, "far": 1.0}}, "heightmap.camera.near"),
         ({"views": [[0, 0, 1]]}, r"heightmap.views\[0\]"),
     ],
@@ -156,6 +157,34 @@ def test_small_holes_are_filled_and_large_ones_stay_unseen():
     assert np.isnan(out[10:16, 10:16]).all() and np.isnan(out[0, :3]).all()
 
 
+@pytest.mark.parametrize("width", [1, 2, 3, 4, 5, 6])
+def test_unseen_strips_up_to_max_gap_cells_wide_are_filled_from_their_nearest_side(width):
+    """A strip across the whole map between a 0 m and a 1 m level (a riser's dropped depth
+    edge): it touches the border and is larger than any island, yet up to max_gap_cells
+    wide it is filled, each cell from the nearer side; wider, it stays unseen."""
+    h = np.zeros((30, 40))
+    h[:, 18 + width :] = 1.0
+    h[:, 18 : 18 + width] = np.nan
+    out, n = fill_small_holes(h, max_hole_cells=16, max_gap_cells=4)
+    if width <= 4:
+        assert n == 30 * width and np.isfinite(out).all()
+        for k in range(width):  # cell 18 + k: k + 1 cells from the 0 m side, width - k from 1 m
+            if k + 1 != width - k:
+                assert (out[:, 18 + k] == (0.0 if k + 1 < width - k else 1.0)).all()
+    else:
+        assert n == 0 and np.isnan(out[:, 18 : 18 + width]).all()
+    # max_gap_cells=0: only islands, as before
+    assert fill_small_holes(h, max_hole_cells=16, max_gap_cells=0)[1] == 0
+
+
+def test_gaps_do_not_grow_into_a_wide_unseen_region_or_one_along_the_border():
+    h = np.zeros((30, 40))
+    h[:, 30:] = np.nan  # the sensor's view ends: 10 cells along the border
+    h[8:20, 8:20] = np.nan  # 144 cells inside: wider than any gap, larger than any hole
+    out, n = fill_small_holes(h, max_hole_cells=16, max_gap_cells=4)
+    assert n == 0 and np.isnan(out[:, 30:]).all() and np.isnan(out[8:20, 8:20]).all()
+
+
 # ---- the simulated depth camera ---------------------------------------------------------------
 def test_depth_camera_back_projection_is_exact_on_an_oblique_view():
     """A tilted view of a plane: every point at z = 0 (pixel-corner sampling, linear depth)."""
@@ -176,9 +205,32 @@ def test_depth_camera_box_world_matches_the_ray_cast_map():
     assert height.value_at(0.5, 0.5) == pytest.approx(0.0, abs=1e-3)
 
 
+def test_depth_camera_leaves_no_unseen_line_along_a_riser_across_the_map():
+    """A 0.3 m step across the whole width (a terrace's riser): the camera drops the pixels
+    at its depth edge, an unseen line from border to border that used to cut the map in
+    two (the body planner found every terrace goal cut off). It is filled now, and the
+    map has the step: 0 m before it, 0.3 m after."""
+    riser = trimesh.creation.box((2.0, 5.0, 0.3))
+    riser.apply_translation((3.007, 1.5, 0.15))  # its face at x = 2.007 m, across y
+    mapper = PointCloudHeightMapper(compare=False)
+    height = mapper.build(plane_world({"riser": riser}), np.random.default_rng(0))
+    seen = np.isfinite(height.data)
+    assert seen.any(axis=0).all() and seen.mean() > 0.95
+    xs = height.origin[0] + height.resolution * np.arange(height.shape[1])
+    row = height.data[height.shape[0] // 2]
+    assert np.all(row[(xs > 1.0) & (xs < 1.95)] == pytest.approx(0.0, abs=2e-3))
+    assert np.all(row[(xs > 2.05) & (xs < 3.5)] == pytest.approx(0.3, abs=2e-3))
+    assert mapper.metrics()["map_filled_cells"] > 0
+    # without the gap rule the line is there: a column the camera never saw
+    mapper = PointCloudHeightMapper(compare=False, max_gap_cells=0)
+    height = mapper.build(plane_world({"riser": riser}), np.random.default_rng(0))
+    assert not np.isfinite(height.data).any(axis=0).all()
+
+
 def test_depth_camera_on_the_obstacle_world_within_1cm_over_observed_cells():
     world = ObstacleWorld("obstacle", [0.0, 0.0, 10.0, 6.0], None, None).build()
-    mapper = PointCloudHeightMapper()
+    # no gaps filled: the map's finite cells are then the observed ones the metric covers
+    mapper = PointCloudHeightMapper(max_gap_cells=0)
     height = mapper.build(world, np.random.default_rng(0))
     m = mapper.metrics()
     assert m["map_rmse_m"] < 0.01
