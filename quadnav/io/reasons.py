@@ -6,7 +6,7 @@ Three stages count why they turned something down, per run:
   region, unknown, cost, height_spread, reach, body_clearance, dead_end, budget), candidate
   torso states;
 - the step planner: ``step_rejections`` (height, kinematics, limb_clearance, torso_shift,
-  torso_pose, banned), candidate footholds;
+  torso_pose, banned, budget), candidate footholds;
 - the crawl: ``tick_failures`` (ik, self_collision, env_collision, unstable), control ticks.
   A row that has no ``tick_failures`` gets it from its columns: ``ik_failures`` (ticks),
   ``self_collision_s`` and ``env_collision_s`` over the tick ``dt`` (``1 / gait.rate_hz`` from

@@ -197,10 +197,12 @@ class StepSearch:
     def _check_budgets(self) -> None:
         c = self.c
         if self.expansions >= c.max_expansions:
+            self.rejected["budget"] = 1
             raise self.fail(
                 f"step search spent max_expansions={c.max_expansions} without reaching the goal"
             )
         if self.expansions % CLOCK_EVERY == 0 and time.thread_time() - self.cpu0 > c.max_time_s:
+            self.rejected["budget"] = 1
             raise self.fail(
                 f"step search spent max_time_s={c.max_time_s} s of CPU time "
                 "without reaching the goal"

@@ -55,8 +55,17 @@ from quadnav.robot.spec import Reach, RobotSpec
 # why a candidate foothold was turned down: beyond max_height_diff_m of the terrain under the
 # desired foothold; State-Is-Kinematically-Valid; the limb standing there would touch the
 # terrain; no torso shift serves it; no torso height serves the step (pose_check); a move the
-# closed loop banned (in the order the rules run)
-REJECTIONS = ("height", "kinematics", "limb_clearance", "torso_shift", "torso_pose", "banned")
+# closed loop banned (in the order the rules run); and, as the body planner counts it, 1 when
+# the search ended on its expansion or CPU-time budget (0 when it ran out of moves)
+REJECTIONS = (
+    "height",
+    "kinematics",
+    "limb_clearance",
+    "torso_shift",
+    "torso_pose",
+    "banned",
+    "budget",
+)
 # sign with which each foot enters v = (FL - BL) + (FR - BR) (the torso yaw's vector)
 _YAW_SIGN = np.array([1.0, 1.0, -1.0, -1.0])
 

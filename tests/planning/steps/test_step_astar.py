@@ -170,10 +170,29 @@ def test_unreachable_goal_ends_with_no_step_plan_inside_the_budget(robot, reach)
 
 def test_the_wall_clock_budget_ends_the_search(robot, reach):
     maps = flat_maps(obstacle=(1.5, -1.5, 3.0, 1.5))
-    with pytest.raises(StageFailure, match="max_time_s=0.05"):
+    with pytest.raises(StageFailure, match="max_time_s=0.05") as info:
         AStarStepPlanner(max_time_s=0.05).plan(
             maps, straight_path(), robot, reach, (0, 0, 0), (4, 0, 0)
         )
+    assert info.value.metrics["step_rejections"]["budget"] == 1
+
+
+def test_budget_counts_one_only_when_a_budget_ended_the_search(flat, robot, reach):
+    """``step_rejections['budget']``, as the body planner's: 1 when the expansion (or CPU)
+    budget ended the search, 0 when it planned, or when it ran out of moves."""
+    with pytest.raises(StageFailure, match="max_expansions=5") as info:
+        AStarStepPlanner(max_expansions=5).plan(
+            flat, straight_path(), robot, reach, (0, 0, 0), (4, 0, 0)
+        )
+    assert info.value.metrics["step_rejections"]["budget"] == 1
+    plan = AStarStepPlanner().plan(flat, straight_path(), robot, reach, (0, 0, 0), (4, 0, 0))
+    assert plan.rejections["budget"] == 0
+    # every successor out of reach (a 1 cm successor radius): the open list empties first
+    with pytest.raises(StageFailure, match="ran out of states") as info:
+        AStarStepPlanner(successor_radius=0.01).plan(
+            flat, straight_path(), robot, reach, (0, 0, 0), (4, 0, 0)
+        )
+    assert info.value.metrics["step_rejections"]["budget"] == 0
 
 
 def test_a_start_off_the_footholds_fails_clearly(robot, reach):
