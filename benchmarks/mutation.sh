@@ -93,7 +93,7 @@ for group in "${groups[@]}"; do
     echo "only_mutate ="
     for m in $mods; do echo "    $m"; done
     echo "also_copy ="
-    for d in conf worlds robots; do echo "    $d"; done
+    for d in conf worlds robots benchmarks; do echo "    $d"; done  # benchmarks: the plain reference planner a steps test compares with
     echo "pytest_add_cli_args_test_selection ="
     for t in $(tests_of "$group"); do  # tests/property only once it exists
       case $t in -* | *::*) echo "    $t" ;; *) [ ! -e "$t" ] || echo "    $t" ;; esac
