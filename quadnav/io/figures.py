@@ -280,7 +280,7 @@ def reasons_figure(table, path: str | Path) -> Path:
     step planner, crawl), a group of bars per reason, one bar per world (and planner, when a
     world ran several), each count summed over the world's runs. A panel whose nonzero
     counts span more than a hundredfold is drawn on a log scale (a zero bar is then absent)."""
-    from quadnav.io.reasons import STAGES
+    from quadnav.io.reasons import STAGES, stage_reasons
 
     stages = [s for s in STAGES if len(table) and (table["stage"] == s).any()]
     fig, axes = _figure(5.0 * max(len(stages), 1), 4.2, ncols=max(len(stages), 1))
@@ -289,7 +289,7 @@ def reasons_figure(table, path: str | Path) -> Path:
         axes[0].set_axis_off()
     for ax, stage in zip(axes, stages, strict=False):
         rows = table[table["stage"] == stage]
-        reasons = [c for c in table.columns[6:] if rows[c].notna().any()]
+        reasons = stage_reasons(table, stage)
         several = rows.groupby("world")["planner"].nunique().max() > 1
         x = np.arange(len(reasons))
         width = 0.8 / max(len(rows), 1)

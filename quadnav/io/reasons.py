@@ -194,6 +194,17 @@ def _is_missing(v: Any) -> bool:
     return v is None or v is pd.NA or (isinstance(v, float) and math.isnan(v))
 
 
+def stage_reasons(table: pd.DataFrame, stage: str) -> list[str]:
+    """The reason columns of ``stage`` in ``reasons_table``'s ``table``, in the stage's own
+    order (``ORDER``; others after it): a stage's reasons are filled (0 at least) in its
+    rows, the others' empty. (The table's columns are shared: ``budget`` is the body
+    planner's last and the step planner's too.)"""
+    rows = table[table["stage"] == stage]
+    filled = [c for c in table.columns[6:] if rows[c].notna().any()]
+    known = [c for c in ORDER[stage] if c in filled]
+    return known + [c for c in filled if c not in known]
+
+
 def reasons_markdown(table: pd.DataFrame) -> str:
     """A Markdown table per stage: world, planner, runs, failures, counted, its reasons."""
     from quadnav.io.tables import to_markdown
@@ -203,8 +214,7 @@ def reasons_markdown(table: pd.DataFrame) -> str:
         rows = table[table["stage"] == stage]
         if rows.empty:
             continue
-        # a stage's own reasons are filled (0 at least) in its rows, the others' empty
-        reasons = [c for c in table.columns[6:] if rows[c].notna().any()]
+        reasons = stage_reasons(table, stage)
         shown = rows[["world", "planner", "runs", "failures", "counted", *reasons]]
         parts.append(f"### {heading} (`{column}`)\n\n" + to_markdown(shown))
     return "\n".join(parts)

@@ -9,6 +9,7 @@ from quadnav.io.reasons import tick_failures
 from quadnav.io.results import empty_row, write_result
 from quadnav.io.tables import main
 from quadnav.planning.body.base import BODY_REJECTIONS
+from quadnav.planning.steps.successors import REJECTIONS
 
 STEP_KEYS = ("height", "kinematics", "torso_shift", "limb_clearance", "torso_pose", "banned")
 
@@ -170,6 +171,10 @@ def test_reasons_sums_each_count_per_world_and_planner(sweep, capsys):
     md = (out / "reasons.md").read_text()
     assert md.startswith("<!-- quadnav-report") and md.count("### ") == 3
     assert "| world | planner | runs | failures | counted | region | unknown | cost |" in md
+    # each stage's reasons in its own order: the step planner's budget (a column the body
+    # planner's table shares) last, as it counts it
+    steps_header = "| world | planner | runs | failures | counted | " + " | ".join(REJECTIONS)
+    assert steps_header + " |" in md and REJECTIONS[-1] == "budget"
     assert "| flat | crawl | 2 | 1 | 2 | 7 | 2 | 12 | 1 |" in md
     assert "| blocks | astar | 3 | 1 | 3 | 0 | 50 | 4 | 0 | 6 | 0 | 2 | 1 |" in md
     assert md[md.index("### ") :] == printed
