@@ -149,12 +149,14 @@ def fill_small_holes(
     The strips are a depth camera's along every height edge: the pixels within the normal's
     baseline of a depth jump have a steep normal and are dropped, so each riser leaves an
     unseen line a few cells wide across the whole map. It touches the border and is larger
-    than any island, yet it hides nothing a foot could stand on, and left unknown it cuts
-    the map in two (the body planner then finds the goal cut off on every terrace layout).
-    A strip is what the observed cells' morphological closing (a square of ``max_gap_cells
-    + 1`` cells) covers: it bridges gaps up to that width and does not grow into a wider
-    unseen region. Larger unseen regions, and islands touching the map border (outside the
-    sensor's view rather than holes in it), stay NaN. Returns the map and the cells filled.
+    than any island, yet it lies between two observed levels and left unknown cuts the map
+    in two (the body planner then found the goal cut off on every terrace layout). A strip
+    is what the observed cells' morphological closing (a square ``max_gap_cells + 1`` cells
+    a side) covers: it bridges gaps up to that width and does not grow into a wider unseen
+    region. The nearest side errs high where it errs (the band lies mostly in the riser's
+    shadow, on the lower side): the safe side for a limb's clearance. Larger unseen regions,
+    and islands touching the map border (outside the sensor's view rather than holes in
+    it), stay NaN. Returns the map and the cells filled.
     """
     unseen = np.isnan(heights)
     if (max_hole_cells <= 0 and max_gap_cells <= 0) or not unseen.any() or unseen.all():
