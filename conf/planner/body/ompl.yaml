@@ -3,6 +3,8 @@
 # validity test, and an objective integrating the A*'s state cost along the path.
 _target_: quadnav.planning.body.ompl_planner.OmplBodyPlanner
 planner: RRTConnect      # RRTConnect (first solution), RRTstar, PRMstar or BITstar (optimise for time_limit_s)
+                         # (PRMstar only with objective=path_length: it costs paths in a second thread, which
+                         # cannot call the Python state cost while solve() holds Python's lock)
 time_limit_s: 1.0        # planning time limit (seconds); no exact solution by then = no_body_path
 objective: state_cost    # state_cost = w_g * (foot cost / reference_step_m + step_weight) per metre; path_length
 simplify: true           # run OMPL's path simplifier on the solution

@@ -42,6 +42,11 @@ from quadnav.world.world import Pose2, Region
 
 PLANNERS = ("RRTConnect", "RRTstar", "PRMstar", "BITstar")
 OBJECTIVES = ("state_cost", "path_length")
+# planners whose solve() evaluates path costs in a second thread (OMPL's PRM family checks for
+# a solution beside the roadmap's growth): with the Python state-cost objective that thread
+# waits for the GIL, which solve() holds as it joins it at the end, and the run hangs for
+# good (found on PRMstar: 3 minutes at 0 % CPU, where the limit was 1 s)
+THREADED = ("PRMstar",)
 
 
 @dataclass
@@ -68,6 +73,13 @@ class OmplBodyPlannerConfig(StateCostConfig):
         if self.objective not in OBJECTIVES:
             raise ConfigError(
                 f"planner.body.objective={self.objective}: must be one of {', '.join(OBJECTIVES)}"
+            )
+        if self.planner in THREADED and self.objective == "state_cost":
+            raise ConfigError(
+                f"planner.body.planner={self.planner} with objective=state_cost: OMPL's "
+                f"{self.planner} evaluates path costs in a second thread, which cannot call "
+                "quadnav's Python state cost while solve() holds Python's lock (the run would "
+                "hang); use planner.body.objective=path_length with it, or another planner"
             )
         check_number("time_limit_s", self.time_limit_s, "seconds")
         check_number("simplify_time_s", self.simplify_time_s, "seconds", strict=False)

@@ -117,3 +117,42 @@ def test_different_seeds_sample_differently(obstacle_maps):
     a = OmplBodyPlanner(seed=5).plan(obstacle_maps, REGION, BASE, START, GOAL)
     b = OmplBodyPlanner(seed=7).plan(obstacle_maps, REGION, BASE, START, GOAL)
     assert not np.array_equal(a.poses, b.poses)
+
+
+def test_prmstar_with_the_python_state_cost_is_refused_before_it_can_hang():
+    """OMPL's PRM* checks for a solution in a second thread; with the state-cost objective
+    (Python) that thread waits for the GIL that solve() holds while it joins it: a run that
+    hung at 0 % CPU. The combination is a config error that says what to use instead."""
+    with pytest.raises(
+        ConfigError, match=r"planner.body.planner=PRMstar with objective=state_cost"
+    ):
+        OmplBodyPlannerConfig(planner="PRMstar")
+    with pytest.raises(ConfigError, match="use planner.body.objective=path_length"):
+        OmplBodyPlanner(planner="PRMstar", objective="state_cost")
+
+
+def test_prmstar_with_path_length_plans_round_the_box():
+    """PRM* with OMPL's own (C++) path length: no Python in its second thread. Run in a
+    child process with a timeout, so that a hang fails the test instead of stalling CI."""
+    import subprocess
+    import sys
+    from pathlib import Path
+
+    code = (
+        "import numpy as np\n"
+        "from body_worlds import BASE, GOAL, REGION, START, box_world\n"
+        "from quadnav.planning.body.ompl_planner import OmplBodyPlanner\n"
+        "p = OmplBodyPlanner(planner='PRMstar', objective='path_length', seed=3)\n"
+        "maps = box_world([(4.0, 2.6, 0.75, 0.75)])  # obstacle_maps: across the line\n"
+        "path = p.plan(maps, REGION, BASE, START, GOAL)\n"
+        "print(int(np.any(np.hypot(path.poses[:, 0] - 4.0, path.poses[:, 1] - 2.6) < 0.9)))\n"
+        "print(len(path.poses), *np.round(path.poses[-1], 6))\n"
+    )
+    here = Path(__file__).parent
+    out = subprocess.run(
+        [sys.executable, "-c", code], cwd=here, capture_output=True, text=True, timeout=120
+    )
+    assert out.returncode == 0, out.stderr[-2000:]
+    crosses, n, *last = out.stdout.split()
+    assert int(n) > 10 and [float(v) for v in last] == pytest.approx(list(GOAL), abs=1e-6)
+    assert crosses == "0"  # round the box, never over it
