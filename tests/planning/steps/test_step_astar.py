@@ -246,6 +246,11 @@ def test_the_plan_is_deterministic(flat, robot, reach):
         ({"limb_clearance_m": -0.01}, "planner.steps.limb_clearance_m=-0.01"),
         ({"limb_clearance_m": True}, "planner.steps.limb_clearance_m=True"),
         ({"w_typo": 1.0}, "unknown parameter"),
+        # the keys that must be finite and > 0: each bound, not only the type
+        ({"goal_threshold": 0.0}, "planner.steps.goal_threshold=0.0: must be > 0"),
+        ({"max_height_diff_m": -0.1}, "planner.steps.max_height_diff_m=-0.1: must be > 0"),
+        ({"max_time_s": float("inf")}, "planner.steps.max_time_s=inf: must be > 0"),
+        ({"w_h": float("nan")}, "planner.steps.w_h=nan: must be > 0"),
     ],
 )
 def test_bad_parameters_name_the_key(params, key):
