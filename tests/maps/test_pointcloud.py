@@ -65,7 +65,7 @@ def test_ply_ramp_gives_its_slope_in_the_gradient_map(tmp_path, slope_deg, yaw_d
     np.testing.assert_allclose(grad.layer("y").data[inner], t * np.sin(yaw), atol=2e-3)
 
 
-@pytest.mark.parametrize("suffix", [".npy", ".xyz", ".pcd"])
+@pytest.mark.parametrize("suffix", [".npy", ".xyz", ".csv", ".pcd"])
 def test_other_file_formats_read_the_same_points(tmp_path, suffix):
     points = ramp_points(10.0, 0.0, spacing=0.05)
     path = tmp_path / f"cloud{suffix}"
@@ -73,6 +73,8 @@ def test_other_file_formats_read_the_same_points(tmp_path, suffix):
         np.save(path, points)
     elif suffix == ".xyz":
         np.savetxt(path, points, header="x y z")
+    elif suffix == ".csv":
+        np.savetxt(path, points, delimiter=",")
     else:
         header = (
             f"VERSION .7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nPOINTS {len(points)}\nDATA ascii\n"
@@ -123,6 +125,8 @@ def test_missing_malformed_and_out_of_region_files(tmp_path):
         ({"dropout": 1.0}, "heightmap.dropout"),
         ({"noise_sigma": -0.1}, "heightmap.noise_sigma"),
         ({"max_gap_cells": -1}, "heightmap.max_hole_cells"),
+        ({"nan_policy": "ignore"}, "heightmap.nan_policy"),
+        ({"overlap": 1.0}, "heightmap.overlap"),
         ({"camera": {"near": 2.0, "far": 1.0}}, "heightmap.camera.near"),
         ({"views": [[0, 0, 1]]}, r"heightmap.views\[0\]"),
     ],
@@ -270,3 +274,23 @@ def test_the_option_file_builds_a_height_mapper(cfg_factory):
     cfg = cfg_factory("heightmap=pointcloud", "heightmap.noise_sigma=0.01")
     mapper = build(cfg.heightmap, HeightMapper, "heightmap")
     assert isinstance(mapper, PointCloudHeightMapper) and mapper.noise_sigma == 0.01
+
+
+def test_the_mapper_passes_its_percentile_to_the_binning(tmp_path):
+    """reduce=percentile through build: a cell of 11 points at z = 0..10 m reads its 90th
+    percentile, 9 m; the default percentile is conf/heightmap/pointcloud.yaml's 95."""
+    floor = ramp_points(0.0, 0.0, spacing=0.05)
+    cell = np.column_stack([np.full(11, 2.001), np.full(11, 1.501), np.arange(11.0)])
+    path = tmp_path / "cloud.npy"
+    np.save(path, np.vstack([floor, cell]))
+    height = file_mapper(path, reduce="percentile", percentile=90.0).build(plane_world())
+    assert height.value_at(2.0, 1.5) == pytest.approx(9.0)
+    assert PointCloudHeightMapper().percentile == 95.0
+
+
+def test_the_path_layout_looks_from_start_to_goal_and_no_overlap_is_allowed():
+    world = box_world()  # start (0.8, 1.5), goal (3.2, 1.5), the floor (its terrain) at 0 m
+    views = PointCloudHeightMapper(layout="path", spacing_m=1.0).camera_views(world)
+    eyes = np.array([eye for eye, _, _ in views])
+    np.testing.assert_allclose(eyes, [[0.8 + 0.8 * k, 1.5, 3.0] for k in range(3)], atol=1e-9)
+    assert PointCloudHeightMapper(overlap=0.0).overlap == 0.0  # touching footprints: allowed
