@@ -21,7 +21,8 @@ def test_terrain_maps_builds_the_scatter_list_at_the_granularity():
     assert maps.scatter.granularity == 0.25
     xy = maps.scatter.xy
     assert len(xy) > 50 and np.allclose(np.round(xy / 0.25) * 0.25, xy, atol=1e-9)
-    assert maps.cost.shape == height.shape and maps.gradient is not None
+    assert maps.cost.shape == height.shape
+    assert np.all(maps.gradient.layer("x").data[1:-1, 1:-1] == 0.0)  # a flat map: no slope
 
 
 def test_the_mast_camera_takes_a_view_every_spacing_along_the_line():
