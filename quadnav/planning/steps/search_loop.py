@@ -197,15 +197,15 @@ class StepSearch:
     def _check_budgets(self) -> None:
         c = self.c
         if self.expansions >= c.max_expansions:
-            self.rejected["budget"] = 1
             raise self.fail(
-                f"step search spent max_expansions={c.max_expansions} without reaching the goal"
+                f"step search spent max_expansions={c.max_expansions} without reaching the goal",
+                budget=True,
             )
         if self.expansions % CLOCK_EVERY == 0 and time.thread_time() - self.cpu0 > c.max_time_s:
-            self.rejected["budget"] = 1
             raise self.fail(
                 f"step search spent max_time_s={c.max_time_s} s of CPU time "
-                "without reaching the goal"
+                "without reaching the goal",
+                budget=True,
             )
 
     def _note_progress(self, nids: list[int], torsos: list[Torso], succ: Successors) -> None:
@@ -254,8 +254,11 @@ class StepSearch:
             heapq.heappush(self.heap, (gi + w * hi, hi, len(keys) - 1))
 
     # ---- outcomes -----------------------------------------------------------------------------
-    def fail(self, msg: str) -> StageFailure:
-        """``no_step_plan`` with the search's metrics, and where it got."""
+    def fail(self, msg: str, budget: bool = False) -> StageFailure:
+        """``no_step_plan`` with the search's metrics, and where it got; ``budget``: a budget
+        ended the search (counted as the ``budget`` rejection, as the body planner does)."""
+        if budget:
+            self.rejected["budget"] = 1
         metrics = {
             "step_search_s": time.perf_counter() - self.t0,
             "step_expansions": self.expansions,
