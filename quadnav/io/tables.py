@@ -403,7 +403,7 @@ BEYOND_REPORT = (
     ),
     (
         "step planner's stall inflation (a stalled search grows its heuristic's weight)",
-        "planner.steps.inflate_after=256",
+        "planner.steps.inflate_after=128",
         "0",
     ),
     ("the crawl's closed loop (an unclean step is re-planned)", "gait.max_replans=10", "0"),

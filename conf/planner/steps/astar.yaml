@@ -64,8 +64,11 @@ expand_batch: 8          # once the search stalls (no progress along the path fo
 lazy_checks: true        # the costly rules (limb clearance, torso shift, torso pose) judge a successor only when the
                          # search pops it, not every one it scores (the same plans; false: every successor at once)
 check_ahead: 2           # ... the next this many open entries popped and judged together (one vectorised pass)
-inflate_after: 256       # once the search has made no progress along the path for this many expansions (a plateau of
+inflate_after: 128       # once the search has made no progress along the path for this many expansions (a plateau of
                          # f: a terrace's descent, a gap between blocks), the heuristic's weight grows by
                          # inflate_factor, again after as many more, up to max_inflation (0 = plain A*, never)
 inflate_factor: 1.5      # (> 1)
-max_inflation: 4.0       # (>= 1)
+max_inflation: 8.0       # (>= 1)
+commit_m: 0.5            # once the grown weight has got the search this far past where it stalled (metres along the
+                         # body path), the weight returns to 1 and the open states behind that point wait in reserve
+                         # (drawn on only if those ahead run out); 0 = the weight stays grown for the rest of the plan

@@ -105,8 +105,20 @@ Where the search departs from the report (each departure has a switch):
   torso's pitch, which turns more footholds down there). A greedier search buys that with plan
   cost: on the stalled searches of the terrain suite and the random trials, 0-32 % more
   than plain A*'s plan where that one was found; wherever the search never stalls that
-  long, the plan is the same. The weight stays grown for the rest of the plan: lowering it
-  again would pull the search back into the plateau it left.
+  long, the plan is the same.
+- **Commit** (new; ``commit_m: 0`` keeps the grown weight for the rest of the plan): once
+  the grown weight has got the search ``commit_m`` past where it stalled, the weight
+  returns to 1 and the open states whose parent had got no further than the stall are set
+  aside in a reserve, drawn on (re-keyed) only if the states ahead run out. Lowering the
+  weight without setting them aside pulls the search back into the plateau it left; keeping
+  it grown searches every later stretch greedily. A stall after a commit goes straight
+  back to the weight that got the search through the last one. On 30 terraces seeds the
+  suite never used (10-39), with the weight's growth twice as fast and to 8x
+  (``inflate_after: 128``, ``max_inflation: 8``), this planned 27 within 20,000
+  expansions against 25 (inflation as before, no commit), in 65,000 expansions against
+  92,000 for those planned, with plans 12 % cheaper at the suite's 10 seeds; the faster
+  growth alone (no commit) planned 28 but with plans 18 % dearer. The reserve keeps the
+  search complete: a trap past the plateau that dead-ends sends it back.
 - **Budgets**: ``max_expansions`` and ``max_time_s`` (CPU seconds of the search's thread,
   so a loaded machine gives about the same answer) end the search with ``no_step_plan``.
   15 s by default: a search on level ground or blocks takes 0.2-1 s, but where a terrace
@@ -175,9 +187,10 @@ class AStarStepPlannerConfig:
     expand_batch: int = 8
     lazy_checks: bool = True
     check_ahead: int = 2
-    inflate_after: int = 256
+    inflate_after: int = 128
     inflate_factor: float = 1.5
-    max_inflation: float = 4.0
+    max_inflation: float = 8.0
+    commit_m: float = 0.5
 
 
 STABILITY_POINTS = ("support_centroid", "torso")
@@ -259,6 +272,14 @@ class AStarStepPlanner(StepPlanner):
             and not isinstance(c.inflate_after, bool)
             and c.inflate_after >= 0,
             "must be an integer >= 0 (0: never grow the heuristic's weight)",
+        )
+        need(
+            "commit_m",
+            isinstance(c.commit_m, int | float)
+            and not isinstance(c.commit_m, bool)
+            and math.isfinite(c.commit_m)
+            and c.commit_m >= 0,
+            "must be a distance >= 0 (metres; 0: the grown weight stays for the rest of the plan)",
         )
         need("lazy_checks", isinstance(c.lazy_checks, bool), "must be true or false")
         for key in ("max_expansions", "expand_batch", "check_ahead"):
@@ -426,5 +447,5 @@ class AStarStepPlanner(StepPlanner):
             search_s=time.perf_counter() - t0,
             min_stability_margin_m=float(np.min(margin)),
             rejections=dict(search.rejected),
-            inflation=search.inflation,
+            inflation=search.peak_inflation,
         )

@@ -33,8 +33,8 @@ class FootstepPlan:
     min_stability_margin_m: float = float("nan")
     # candidate footholds the search turned down, per rule (the planner's own names)
     rejections: dict = field(default_factory=dict)
-    # the factor the search's heuristic weight had grown to when it found the plan (1: never
-    # stalled long enough to grow it: the plan is plain A*'s)
+    # the largest factor the search's heuristic weight grew to (1: it never stalled long
+    # enough to grow it: the plan is plain A*'s; the weight returns to 1 past a plateau)
     inflation: float = 1.0
 
     @property

@@ -76,6 +76,9 @@ class StepSearch:
         self.g: list[float] = [0.0]
         # whether the costly rules kept the move to the node (False: not judged yet)
         self.checked: list[bool] = [True]
+        # the arc length along the body path of each node's parent (its own, for the start):
+        # where the open states are, for the commit past a plateau
+        self.s_of: list[float] = [0.0]
         self.torso_of: dict[int, Torso] = {}  # the estimated torso of each expanded node
         self.best_g: dict[tuple[int, ...], float] = {start: 0.0}
         self.closed: set[tuple[int, ...]] = set()
@@ -89,13 +92,19 @@ class StepSearch:
         self.furthest = (-1.0, math.nan, math.nan, 0)
         # the heuristic's weight factor, and the expansion at which it last grew
         self.inflation, self.inflated_at = 1.0, 0
+        self.peak_inflation = 1.0  # the largest weight factor of the search
+        self.resume = 1.0  # the weight the last commit left (the next stall's first)
+        # where the search stood when the weight first grew (-1: it has not), and the open
+        # entries set aside behind it once the search got commit_m past it: (h, node id)
+        self.stall_s = -1.0
+        self.reserve: list[tuple[float, int]] = []
         self.kept = 1.0  # the running share of popped successors the costly rules kept
 
     # ---- the loop ---------------------------------------------------------------------------
     def run(self) -> int:
         """The goal's node id; raises ``StageFailure`` when there is none."""
         c, model = self.c, self.model
-        while self.heap:
+        while self.heap or self._draw_reserve():
             # once the search has stalled (no progress along the path for STALL_EXPANSIONS
             # expansions: it is filling a plateau of f, where the order of the next few
             # states hardly matters), up to `expand_batch` states are expanded together,
@@ -104,11 +113,12 @@ class StepSearch:
             # never would
             stalled = self.expansions - self.progress_at >= STALL_EXPANSIONS
             self._inflate_if_stuck()
+            self._commit_if_past()
             nids, torsos, goal = self._pop(c.expand_batch if stalled else 1)
             if goal is not None:
                 return goal
-            if not nids:
-                break
+            if not nids:  # the open list emptied (the loop's test draws on the reserve)
+                continue
             # while the search makes progress, its successors wait to be judged until popped
             # (most never are); once it stalls most of them will be, and judging them all at
             # once is the cheaper way; so it is where the rules turn most popped ones down
@@ -131,11 +141,53 @@ class StepSearch:
             and self.inflation < c.max_inflation
             and self.expansions - max(self.progress_at, self.inflated_at) >= c.inflate_after
         ):
-            self.inflation = w = min(self.inflation * c.inflate_factor, c.max_inflation)
+            if self.inflation == 1.0:
+                self.stall_s = self.furthest[0]
+            # a stall after a commit goes straight back to the weight that got the search
+            # through the last one (ground that stays costly needs it all the way)
+            self.inflation = min(
+                max(self.inflation * c.inflate_factor, self.resume), c.max_inflation
+            )
+            self.resume = 1.0
+            self.peak_inflation = max(self.peak_inflation, self.inflation)
             self.inflated_at = self.expansions
-            g = self.g
-            self.heap = [(g[n] + w * h, h, n) for _, h, n in self.heap]
-            heapq.heapify(self.heap)
+            self._rekey()
+
+    def _rekey(self) -> None:
+        g, w = self.g, self.inflation
+        self.heap = [(g[n] + w * h, h, n) for _, h, n in self.heap]
+        heapq.heapify(self.heap)
+
+    def _commit_if_past(self) -> None:
+        """The grown weight got the search ``commit_m`` past where it stalled: the weight
+        returns to 1 and the open states behind that point are set aside (``reserve``),
+        drawn on only if those ahead run out. Without the setting aside, a weight of 1
+        pulls the search back into the plateau it left; without the return to 1, the rest
+        of the plan is searched greedily (plans up to a third dearer)."""
+        c = self.c
+        if not c.commit_m or self.stall_s < 0 or self.furthest[0] < self.stall_s + c.commit_m:
+            return
+        # ahead: the parent got further than the stall (the plateau's own states sit there)
+        behind, s_of = self.stall_s + PROGRESS_M, self.s_of
+        ahead = []
+        for entry in self.heap:
+            if s_of[entry[2]] > behind:
+                ahead.append(entry)
+            else:
+                self.reserve.append((entry[1], entry[2]))
+        self.heap = ahead
+        self.resume, self.inflation, self.stall_s = self.inflation, 1.0, -1.0
+        self.progress_at = self.inflated_at = self.expansions
+        self._rekey()
+
+    def _draw_reserve(self) -> bool:
+        """The open states ahead ran out: the set-aside ones come back (False: none)."""
+        if not self.reserve:
+            return False
+        self.heap = [(0.0, h, n) for h, n in self.reserve]
+        self.reserve = []
+        self._rekey()
+        return True
 
     def _pop(self, batch: int) -> tuple[list[int], list[Torso], int | None]:
         """Up to ``batch`` open states of lowest f, judged, counted as expansions, with their
@@ -228,6 +280,7 @@ class StepSearch:
             k[4] = model.next_leg(key)
             child_base.append(k)
         g_new = np.asarray([g[n] for n in nids])[succ.parent] + succ.step_cost
+        s_of, progress = self.s_of, succ.progress
         for b, ci, gi, hi in zip(
             succ.parent.tolist(),
             succ.landing.tolist(),
@@ -249,6 +302,7 @@ class StepSearch:
                 best_g[k2] = gi
             keys.append(k2)
             parent.append(nids[b])
+            s_of.append(progress[b])
             g.append(gi)
             checked.append(not lazy)
             heapq.heappush(self.heap, (gi + w * hi, hi, len(keys) - 1))

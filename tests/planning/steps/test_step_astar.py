@@ -241,6 +241,8 @@ def test_the_plan_is_deterministic(flat, robot, reach):
         ({"inflate_factor": 1.0}, "planner.steps.inflate_factor=1.0"),
         ({"max_inflation": 0.5}, "planner.steps.max_inflation=0.5"),
         ({"inflate_after": -1}, "planner.steps.inflate_after=-1"),
+        ({"commit_m": -0.5}, "planner.steps.commit_m=-0.5"),
+        ({"commit_m": float("inf")}, "planner.steps.commit_m=inf"),
         ({"lazy_checks": "yes"}, "planner.steps.lazy_checks=yes"),
         ({"check_ahead": 0}, "planner.steps.check_ahead=0"),
         ({"limb_clearance_m": -0.01}, "planner.steps.limb_clearance_m=-0.01"),
@@ -303,14 +305,20 @@ def test_a_stalled_search_grows_its_heuristic_weight_and_gets_through(robot, rea
     does not know that the last metre is dear): plain A* fills the plateau of f in front of
     it and spends 3000 expansions there; with the stall inflation the heuristic's weight grows
     1.5x every 256 stalled expansions, to 4x, and the search gets through, with a plan within
-    5 % of the cost of the informed search's (which never stalls, so never inflates)."""
+    5 % of the cost of the informed search's (which never stalls, so never inflates). The
+    weight is kept grown here (commit_m = 0): the whole last metre is one plateau to this
+    heuristic, and each return to weight 1 would stall again (test_search_loop.py tests
+    the commit)."""
     maps, path, goal = costly_end_maps(), straight_path(), (4.0, 0.0, 0.0)
     start = (0.0, 0.0, 0.0)
     informed = AStarStepPlanner(expand_batch=1).plan(maps, path, robot, reach, start, goal)
     assert informed.inflation == 1.0
     params = {"h_cost_to_go": False, "max_expansions": 3000, "expand_batch": 1}
+    params |= {"inflate_after": 256, "max_inflation": 4.0, "commit_m": 0.0}
     with pytest.raises(StageFailure, match="max_expansions"):
-        AStarStepPlanner(**params, inflate_after=0).plan(maps, path, robot, reach, start, goal)
+        AStarStepPlanner(**{**params, "inflate_after": 0}).plan(
+            maps, path, robot, reach, start, goal
+        )
     grown = AStarStepPlanner(**params).plan(maps, path, robot, reach, start, goal)
     assert grown.inflation == 4.0
     assert grown.expansions < 3000

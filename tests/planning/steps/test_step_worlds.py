@@ -263,6 +263,20 @@ def test_lazy_checks_plan_the_same_steps_as_judging_every_successor(world):
         assert judged_lazy < 0.7 * sum(eager.rejections[r] for r in costly)
 
 
+def test_past_a_terrace_the_weight_returns_to_one_and_the_plan_is_cheaper():
+    """Terraces (seed 0): the search stalls at the risers and grows its heuristic's weight;
+    with the commit (the default) it searches on at weight 1 once 0.5 m past each stall, the
+    states behind set aside, and its plan costs 12 % less than with the weight kept grown
+    for the rest of the plan (commit_m = 0: 15.4 against 17.4 here)."""
+    inputs = Inputs("terraces")
+    params = {k: v for k, v in inputs.cfg.planner.steps.items() if k != "_target_"}
+    params["max_time_s"] = 1e6  # the clock must not decide
+    commit = inputs.plan(AStarStepPlanner(**params))
+    kept = inputs.plan(AStarStepPlanner(**{**params, "commit_m": 0.0}))
+    assert commit.inflation > 1.0 and kept.inflation > 1.0  # both stalled
+    assert commit.cost < 0.95 * kept.cost
+
+
 def test_a_turned_start_turns_over_several_steps():
     """A start facing away from the goal (the body path turns 22.5 deg per 0.1 m, or on the
     spot): desired footholds at the path's heading ask the first steps for the whole turn
