@@ -83,10 +83,10 @@ def search(model: LineModel, **params) -> StepSearch:
 def plateau_trap_route() -> LineModel:
     """From the start (node 0, x = 0): a plateau of 12 cheap nodes at x = 0 (1..12, a
     chain), a trap that makes progress and dead-ends (20, 21, 22 at x = 0.5, 1.0, 1.5, each
-    edge costing 1) and the true route (30 at x = 0 for 2, then the goal 31 at x = 3).
-    At weight 1 the plateau (f = 3 + 0.001 k) comes before the trap (f = 3.5) and the
-    route (f = 5); the stall grows the weight to 4, where the trap's f (11, 10, 9) beats
-    the plateau's (12) and the route's (14)."""
+    edge costing 1.2) and the true route (30 at x = 0 for 2, then the goal 31 at x = 3).
+    At weight 1 the plateau (f = 3 + 0.001 k) comes before the trap (f = 3.7) and the
+    route (f = 5), at weight 2 too (6.00k against 6.2 and 8); the stall grows the weight to
+    4, where the trap's f (11.2, 10.4, 9.6) beats the plateau's (12) and the route's (14)."""
     x = {0: 0.0, **{k: 0.0 for k in range(1, 13)}, 20: 0.5, 21: 1.0, 22: 1.5, 30: 0.0, 31: L}
     edges = {
         0: [(1, 0.001), (20, 1.2), (30, 2.0)],
