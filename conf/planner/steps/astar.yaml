@@ -57,7 +57,8 @@ max_start_snap_m: 0.2    # the start's base-state feet must have a foothold this
 max_expansions: 20000    # expansion budget; then status no_step_plan
 max_time_s: 15.0         # budget of one plan in CPU seconds (the same on a loaded machine); then status no_step_plan.
                          # A terrace shorter than the robot took 2,200-7,900 expansions, 2.7-9.7 s here (3 of the
-                         # terrain suite's 10 terraces); 5 s made them fail with the machine's speed
+                         # terrain suite's 10 terraces) before commit_m; 0.9-1.8 s with it. Seeds 10-39: up to
+                         # 18,600 expansions (17 s) where a plan was found in 20,000
 expand_batch: 8          # once the search stalls (no progress along the path for 32 expansions), states popped (lowest f
                          # first) and expanded together: their successors are scored in one
                          # vectorised pass (1 = plain A*, one state at a time)
@@ -68,7 +69,7 @@ inflate_after: 128       # once the search has made no progress along the path f
                          # f: a terrace's descent, a gap between blocks), the heuristic's weight grows by
                          # inflate_factor, again after as many more, up to max_inflation (0 = plain A*, never)
 inflate_factor: 1.5      # (> 1)
-max_inflation: 8.0       # (>= 1)
+max_inflation: 8.0       # (>= 1; 4 planned 25 of the 30 terraces seeds 10-39 where 8 plans 27, both with commit_m)
 commit_m: 0.5            # once the grown weight has got the search this far past where it stalled (metres along the
                          # body path), the weight returns to 1 and the open states behind that point wait in reserve
                          # (drawn on only if those ahead run out); 0 = the weight stays grown for the rest of the plan

@@ -4,11 +4,12 @@
 if they have not yet (lazy checks), tests it for the goal and the budgets, expands it with
 the model and pushes its successors, until the goal is popped (``run`` returns its node),
 a budget is spent or the open list is empty (both raise ``StageFailure("no_step_plan")``
-with the search's metrics). What each of its departures from plain A* buys (batches once
-stalled, lazy checks, the heuristic's inflation, the budgets) is in ``astar.py``'s
-docstring; the constants below are their settings.
+with the search's metrics; a commit's reserve is drawn on first). What each of its
+departures from plain A* buys (batches once stalled, lazy checks, the heuristic's inflation
+and the commit past a plateau, the budgets) is in ``astar.py``'s docstring; the constants
+below are their settings.
 
-Search nodes live in parallel lists (``keys``, ``parent``, ``g``, ``checked``); the heap
+Search nodes live in parallel lists (``keys``, ``parent``, ``g``, ``checked``, ``s_of``); the heap
 holds ``(f, h, node id)``, so ties in f go to the smaller h, then to the earlier node.
 """
 
@@ -163,7 +164,7 @@ class StepSearch:
         returns to 1 and the open states behind that point are set aside (``reserve``),
         drawn on only if those ahead run out. Without the setting aside, a weight of 1
         pulls the search back into the plateau it left; without the return to 1, the rest
-        of the plan is searched greedily (plans up to a third dearer)."""
+        of the plan is searched greedily (plans 18 % dearer on 25 terrace layouts)."""
         c = self.c
         if not c.commit_m or self.stall_s < 0 or self.furthest[0] < self.stall_s + c.commit_m:
             return
