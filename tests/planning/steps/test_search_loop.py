@@ -13,6 +13,7 @@ from types import SimpleNamespace
 
 import numpy as np
 
+from quadnav.planning.steps.astar import AStarStepPlannerConfig
 from quadnav.planning.steps.search_loop import StepSearch
 from quadnav.planning.steps.successors import REJECTIONS, Successors, Torso
 
@@ -63,19 +64,11 @@ class LineHeuristic:
 
 
 def search(model: LineModel, **params) -> StepSearch:
-    c = SimpleNamespace(
-        expand_batch=1,
-        check_ahead=1,
-        inflate_after=4,
-        inflate_factor=2.0,
-        max_inflation=4.0,
-        commit_m=0.5,
-        max_expansions=1000,
-        max_time_s=60.0,
-        goal_threshold=0.05,
-    )
-    for k, v in params.items():
-        setattr(c, k, v)
+    """The loop with the planner's own config: the defaults but for a faster weight growth
+    (x2 after 4 stalled expansions, to 4), one state per expansion, no clock."""
+    schedule = {"inflate_after": 4, "inflate_factor": 2.0, "max_inflation": 4.0}
+    one = {"expand_batch": 1, "check_ahead": 1, "max_expansions": 1000, "max_time_s": 60.0}
+    c = AStarStepPlannerConfig(**{**schedule, **one, "goal_threshold": 0.05, **params})
     track = SimpleNamespace(length=L)
     return StepSearch(c, model, LineHeuristic(), track, np.zeros((40, 3)), (0, 0, 0, 0, 1))
 
