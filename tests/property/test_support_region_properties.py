@@ -27,6 +27,8 @@ def _incircle(tri: np.ndarray) -> tuple[np.ndarray, float]:
     a = np.linalg.norm(tri[1] - tri[2])
     b = np.linalg.norm(tri[0] - tri[2])
     c = np.linalg.norm(tri[0] - tri[1])
+    if a + b + c == 0.0:  # three feet on one point (hypothesis tries it): no triangle
+        return tri[0], 0.0
     centre = (a * tri[0] + b * tri[1] + c * tri[2]) / (a + b + c)
     s = 0.5 * (a + b + c)
     area = math.sqrt(max(s * (s - a) * (s - b) * (s - c), 0.0))
