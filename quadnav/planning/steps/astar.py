@@ -115,10 +115,10 @@ Where the search departs from the report (each departure has a switch):
   back to the weight that got the search through the last one. On 30 terraces seeds the
   suite never used (10-39), with the weight's growth twice as fast and to 8x
   (``inflate_after: 128``, ``max_inflation: 8``), this planned 27 within 20,000
-  expansions against 25 (inflation as before, no commit), in 65,000 expansions against
-  92,000 for those planned, with plans 12 % cheaper at the suite's 10 seeds; the faster
-  growth alone (no commit) planned 28 but with plans 18 % dearer. The reserve keeps the
-  search complete: a trap past the plateau that dead-ends sends it back.
+  expansions against 25 (inflation as before, no commit); on the 25 both planned, in
+  52,000 expansions against 82,000, with plans 14 % cheaper (12 % at the suite's 10
+  seeds). The faster growth alone (no commit) planned 28, with plans 18 % dearer. The
+  reserve keeps the search complete: a trap past the plateau that dead-ends sends it back.
 - **Budgets**: ``max_expansions`` and ``max_time_s`` (CPU seconds of the search's thread,
   so a loaded machine gives about the same answer) end the search with ``no_step_plan``.
   15 s by default: a search on level ground or blocks takes 0.2-1 s, but where a terrace
