@@ -112,9 +112,10 @@ class PlainStepModel(StepModel):
         u = dz / v
         return math.sqrt(max(0.0, 1.0 - u * u))
 
-    def expand(self, keys, torsos, rejected, judge=True) -> Successors:
+    def expand(self, keys, torsos, rejected, judge=True, wide=False) -> Successors:
         # (not lazy: every rule judges every candidate here, whatever ``judge`` says)
         c, track = self.c, self.track
+        scale = c.stall_radius_scale if wide else 1.0
         xyz = self._xyz_l
         cost, pair, base = self.cost, self.pair.tolist(), self.base_l
         base_c, radius_r = self.base_c_l, self.range_r.tolist()
@@ -139,7 +140,7 @@ class PlainStepModel(StepModel):
             feet = [xyz[k] for k in key[:4]]
             ux, uy = track.tangent_at(s)
             nxt = self.next_leg(key)
-            for ci in self.tree.query_ball_point((dx, dy), float(self.radius[li])):
+            for ci in self.tree.query_ball_point((dx, dy), float(self.radius[li]) * scale):
                 cx, cy, cz = xyz[ci]
                 if abs(cz - zd) > c.max_height_diff_m:
                     rejected["height"] += 1

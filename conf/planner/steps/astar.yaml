@@ -73,3 +73,6 @@ max_inflation: 8.0       # (>= 1; 4 planned 25 of the 30 terraces seeds 10-39 wh
 commit_m: 0.5            # once the grown weight has got the search this far past where it stalled (metres along the
                          # body path), the weight returns to 1 and the open states behind that point wait in reserve
                          # (drawn on only if those ahead run out); 0 = the weight stays grown for the rest of the plan
+stall_radius_scale: 1.5  # while the search has stalled (no progress for 32 expansions), successors come from this times
+                         # the successor radius (>= 1; 1 = never wider): a rear foot below a riser reaches footholds
+                         # further up the tread than the first ones, which the limb clearance refuses

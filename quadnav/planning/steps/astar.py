@@ -119,6 +119,17 @@ Where the search departs from the report (each departure has a switch):
   52,000 expansions against 82,000, with plans 14 % cheaper (12 % at the suite's 10
   seeds). The faster growth alone (no commit) planned 28, with plans 18 % dearer. The
   reserve keeps the search complete: a trap past the plateau that dead-ends sends it back.
+- **Wider steps once stalled** (new; ``stall_radius_scale: 1`` never widens): while the
+  search has stalled (no progress for 32 expansions), the states it expands draw their
+  successors from ``stall_radius_scale`` times the successor radius. A rear foot below a
+  riser whose desired foothold falls in the riser's keep-out band could only land on the
+  tread's first footholds within its normal radius, and the limb clearance refuses those
+  (the shin over the edge); the wider set holds footholds further up the tread. While the
+  search makes progress nothing changes (flat, obstacle, fractal and cinder blocks plan
+  the same steps), and the wider set costs more only where it is used (57 candidates
+  against 21). On the terraces seeds 10-39 it planned all 30 within 20,000 expansions (27
+  without); the terrain suite's terraces took 9,662 expansions against 11,796, with plans
+  5 % cheaper.
 - **Budgets**: ``max_expansions`` and ``max_time_s`` (CPU seconds of the search's thread,
   so a loaded machine gives about the same answer) end the search with ``no_step_plan``.
   15 s by default: a search on level ground or blocks takes 0.2-1 s, but where a terrace
@@ -191,6 +202,7 @@ class AStarStepPlannerConfig:
     inflate_factor: float = 1.5
     max_inflation: float = 8.0
     commit_m: float = 0.5
+    stall_radius_scale: float = 1.5
 
 
 STABILITY_POINTS = ("support_centroid", "torso")
@@ -280,6 +292,14 @@ class AStarStepPlanner(StepPlanner):
             and math.isfinite(c.commit_m)
             and c.commit_m >= 0,
             "must be a distance >= 0 (metres; 0: the grown weight stays for the rest of the plan)",
+        )
+        need(
+            "stall_radius_scale",
+            isinstance(c.stall_radius_scale, int | float)
+            and not isinstance(c.stall_radius_scale, bool)
+            and math.isfinite(c.stall_radius_scale)
+            and c.stall_radius_scale >= 1,
+            "must be >= 1 (1: the successor radius never widens)",
         )
         need("lazy_checks", isinstance(c.lazy_checks, bool), "must be true or false")
         for key in ("max_expansions", "expand_batch", "check_ahead"):

@@ -126,7 +126,7 @@ class StepSearch:
             # (a terrace's riser)
             lazy = model.lazy and not stalled and self.kept >= LAZY_KEPT
             parents = [self.keys[n] for n in nids]
-            succ = model.expand(parents, torsos, self.rejected, judge=not lazy)
+            succ = model.expand(parents, torsos, self.rejected, judge=not lazy, wide=stalled)
             self._note_progress(nids, torsos, succ)
             self._push(nids, parents, succ, lazy)
         raise self.fail(

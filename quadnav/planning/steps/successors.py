@@ -9,7 +9,8 @@ arithmetic, was the cost of scoring one state at a time). For each state:
 1. the desired foothold (Algorithm 6): the moving limb's base-state foot with the torso
    shifted along the body path from the point closest to the estimated torso (by dL, or
    ``dL (1 - m/4)`` for the m-th limb of a cycle with ``phase_correction``);
-2. the candidates: the scatter list's footholds within the limb's successor radius of it,
+2. the candidates: the scatter list's footholds within the limb's successor radius of it (wider
+   by ``stall_radius_scale`` while the search has stalled),
    within ``max_height_diff_m`` of the terrain under it;
 3. the rules, in order, each counting what it refuses (``REJECTIONS``):
    State-Is-Kinematically-Valid (``validity.move_is_valid``); the limb clearance
@@ -349,10 +350,12 @@ class StepModel:
         torsos: list[Torso],
         rejected: dict[str, int],
         judge: bool = True,
+        wide: bool = False,
     ) -> Successors:
         """Every successor of the states ``keys`` (with their ``torsos``) the rules keep,
         scored; ``rejected`` counts the candidates each rule turned down. ``judge=False``
-        leaves the costly rules to ``check`` (only with ``lazy``)."""
+        leaves the costly rules to ``check`` (only with ``lazy``); ``wide``: candidates from
+        ``stall_radius_scale`` times the successor radius (the search has stalled)."""
         c, track = self.c, self.track
         b = len(keys)
         legs = np.array([k[4] for k in keys], dtype=np.int64)
@@ -382,7 +385,8 @@ class StepModel:
             # a leg reaches only so far up or down from the terrain under its desired foothold
             h = _height_at(self.maps.height, dx, dy)
             zd.append(h if math.isfinite(h) else float(self.z[key[li]]))
-        near = self.tree.query_ball_point(np.array(desired), self.radius[legs - 1])
+        radius = self.radius[legs - 1] * (c.stall_radius_scale if wide else 1.0)
+        near = self.tree.query_ball_point(np.array(desired), radius)
         counts = [len(n) for n in near]
         n_all = sum(counts)
         out = Successors(

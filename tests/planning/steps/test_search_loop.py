@@ -38,7 +38,7 @@ class LineModel:
     def next_leg(self, key) -> int:
         return 1
 
-    def expand(self, keys, torsos, rejected, judge=True) -> Successors:
+    def expand(self, keys, torsos, rejected, judge=True, wide=False) -> Successors:
         parent, landing, cost = [], [], []
         for b, key in enumerate(keys):
             for child, c in self.edges.get(key[0], []):

@@ -243,6 +243,7 @@ def test_the_plan_is_deterministic(flat, robot, reach):
         ({"inflate_after": -1}, "planner.steps.inflate_after=-1"),
         ({"commit_m": -0.5}, "planner.steps.commit_m=-0.5"),
         ({"commit_m": float("inf")}, "planner.steps.commit_m=inf"),
+        ({"stall_radius_scale": 0.5}, "planner.steps.stall_radius_scale=0.5"),
         ({"lazy_checks": "yes"}, "planner.steps.lazy_checks=yes"),
         ({"check_ahead": 0}, "planner.steps.check_ahead=0"),
         ({"limb_clearance_m": -0.01}, "planner.steps.limb_clearance_m=-0.01"),

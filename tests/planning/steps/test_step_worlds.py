@@ -240,9 +240,10 @@ def test_the_limb_clearance_margin_is_the_robots_unless_set_and_false_turns_it_o
 def test_lazy_checks_plan_the_same_steps_as_judging_every_successor(world):
     """With lazy_checks (the default) the costly rules judge a successor only when the
     search pops it: the plan is the same, step for step, as judging every successor scored,
-    on the step (where the rules judged ~45 % fewer) and on terraces (where the rules turn
-    most popped successors down, and the search judges whole expansions at once for a
-    while: the two ways mix in one search)."""
+    on the step (where the rules judged ~22 % fewer: the search stalls at the step, and
+    judges the stalled expansions, with their wider successor sets, at once) and on
+    terraces (where the rules turn most popped successors down, and the search judges
+    whole expansions at once for a while: the two ways mix in one search)."""
     inputs = Inputs(world, *(("world.step_height=0.35",) if world == "step" else ()))
     params = {k: v for k, v in inputs.cfg.planner.steps.items() if k != "_target_"}
     params["max_time_s"] = 1e6  # the clock must not decide
@@ -260,7 +261,7 @@ def test_lazy_checks_plan_the_same_steps_as_judging_every_successor(world):
     judged_lazy = sum(lazy.rejections[r] for r in costly)
     assert judged_lazy <= sum(eager.rejections[r] for r in costly)
     if world == "step":
-        assert judged_lazy < 0.7 * sum(eager.rejections[r] for r in costly)
+        assert judged_lazy < 0.85 * sum(eager.rejections[r] for r in costly)
 
 
 def test_past_a_terrace_the_weight_returns_to_one_and_the_plan_is_cheaper():
@@ -275,6 +276,21 @@ def test_past_a_terrace_the_weight_returns_to_one_and_the_plan_is_cheaper():
     kept = inputs.plan(AStarStepPlanner(**{**params, "commit_m": 0.0}))
     assert commit.inflation > 1.0 and kept.inflation > 1.0  # both stalled
     assert commit.cost < 0.95 * kept.cost
+
+
+def test_a_stalled_search_widens_its_successors_and_climbs_the_top_tread():
+    """Terraces seed 33 (outside the suite): below the top tread's near riser the rear feet's
+    desired footholds fall in the riser's keep-out band, and the tread's first footholds
+    within the normal successor radius are refused by the limb clearance. With the radius
+    1.5x wider while the search is stalled (the default) it plans in ~2,900 expansions;
+    without (stall_radius_scale = 1) it fills the tread's plateau past 6,000 (and 20,000)."""
+    inputs = Inputs("terraces", "seed=33")
+    params = {k: v for k, v in inputs.cfg.planner.steps.items() if k != "_target_"}
+    params |= {"max_time_s": 1e6, "max_expansions": 6000}  # the clock must not decide
+    wide = inputs.plan(AStarStepPlanner(**params))
+    assert wide.expansions < 4000
+    with pytest.raises(StageFailure, match="max_expansions=6000"):
+        inputs.plan(AStarStepPlanner(**{**params, "stall_radius_scale": 1.0}))
 
 
 def test_a_turned_start_turns_over_several_steps():
