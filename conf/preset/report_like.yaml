@@ -19,3 +19,4 @@ planner:
     limb_clearance_m: false      # footholds are not checked against the limbs standing on them
     pose_check: false            # no torso pose check (it needs the torso-shift check's region anyway)
     inflate_after: 0             # plain A*: the heuristic's weight never grows when the search stalls
+    stall_radius_scale: 1.0      # ... and its successors never come from further away

@@ -406,6 +406,11 @@ BEYOND_REPORT = (
         "planner.steps.inflate_after=128",
         "0",
     ),
+    (
+        "step planner's wider successors while stalled (1.5x the successor radius)",
+        "planner.steps.stall_radius_scale=1.5",
+        "1.0",
+    ),
     ("the crawl's closed loop (an unclean step is re-planned)", "gait.max_replans=10", "0"),
     (
         "the crawl's foot tilt limit (a foot on a block's edge)",
