@@ -264,18 +264,14 @@ class AStarStepPlanner(StepPlanner):
             isinstance(w, int | float) and not math.isnan(w) and w >= 0,
             "must be >= 0 (.inf forbids a move the crawl cannot shift the torso for, 0 allows it)",
         )
-        need(
-            "inflate_factor",
-            isinstance(c.inflate_factor, int | float)
-            and math.isfinite(c.inflate_factor)
-            and c.inflate_factor > 1,
-            "must be > 1",
-        )
+
+        def finite(v) -> bool:  # a real number (not a bool, not inf or nan)
+            return isinstance(v, int | float) and not isinstance(v, bool) and math.isfinite(v)
+
+        need("inflate_factor", finite(c.inflate_factor) and c.inflate_factor > 1, "must be > 1")
         need(
             "max_inflation",
-            isinstance(c.max_inflation, int | float)
-            and math.isfinite(c.max_inflation)
-            and c.max_inflation >= 1,
+            finite(c.max_inflation) and c.max_inflation >= 1,
             "must be >= 1 (1: the heuristic's weight never grows)",
         )
         need(
@@ -287,18 +283,12 @@ class AStarStepPlanner(StepPlanner):
         )
         need(
             "commit_m",
-            isinstance(c.commit_m, int | float)
-            and not isinstance(c.commit_m, bool)
-            and math.isfinite(c.commit_m)
-            and c.commit_m >= 0,
+            finite(c.commit_m) and c.commit_m >= 0,
             "must be a distance >= 0 (metres; 0: the grown weight stays for the rest of the plan)",
         )
         need(
             "stall_radius_scale",
-            isinstance(c.stall_radius_scale, int | float)
-            and not isinstance(c.stall_radius_scale, bool)
-            and math.isfinite(c.stall_radius_scale)
-            and c.stall_radius_scale >= 1,
+            finite(c.stall_radius_scale) and c.stall_radius_scale >= 1,
             "must be >= 1 (1: the successor radius never widens)",
         )
         need("lazy_checks", isinstance(c.lazy_checks, bool), "must be true or false")
