@@ -9,7 +9,7 @@ departures from plain A* buys (batches once stalled, lazy checks, the heuristic'
 and the commit past a plateau, the budgets) is in ``astar.py``'s docstring; the constants
 below are their settings.
 
-Search nodes live in parallel lists (``keys``, ``parent``, ``g``, ``checked``, ``s_of``); the heap
+Search nodes live in parallel lists (``keys``, ``parent``, ``g``, ``checked``); the heap
 holds ``(f, h, node id)``, so ties in f go to the smaller h, then to the earlier node.
 """
 
@@ -77,10 +77,10 @@ class StepSearch:
         self.g: list[float] = [0.0]
         # whether the costly rules kept the move to the node (False: not judged yet)
         self.checked: list[bool] = [True]
-        # the arc length along the body path of each node's parent (its own, for the start):
-        # where the open states are, for the commit past a plateau
-        self.s_of: list[float] = [0.0]
         self.torso_of: dict[int, Torso] = {}  # the estimated torso of each expanded node
+        # each expanded node's arc length along the body path: an open state's parent's tells
+        # the commit past a plateau where that state is
+        self.s_at: dict[int, float] = {}
         self.best_g: dict[tuple[int, ...], float] = {start: 0.0}
         self.closed: set[tuple[int, ...]] = set()
         t = model.torso(start)
@@ -169,10 +169,10 @@ class StepSearch:
         if not c.commit_m or self.stall_s < 0 or self.furthest[0] < self.stall_s + c.commit_m:
             return
         # ahead: the parent got further than the stall (the plateau's own states sit there)
-        behind, s_of = self.stall_s + PROGRESS_M, self.s_of
+        behind, s_at, parent = self.stall_s + PROGRESS_M, self.s_at, self.parent
         ahead = []
         for entry in self.heap:
-            if s_of[entry[2]] > behind:
+            if s_at[parent[entry[2]]] > behind:
                 ahead.append(entry)
             else:
                 self.reserve.append((entry[1], entry[2]))
@@ -263,6 +263,7 @@ class StepSearch:
 
     def _note_progress(self, nids: list[int], torsos: list[Torso], succ: Successors) -> None:
         for nid, s_t, torso in zip(nids, succ.progress, torsos, strict=True):
+            self.s_at[nid] = s_t
             if s_t > self.furthest[0]:
                 if s_t > self.furthest[0] + PROGRESS_M:
                     self.progress_at = self.expansions
@@ -281,7 +282,6 @@ class StepSearch:
             k[4] = model.next_leg(key)
             child_base.append(k)
         g_new = np.asarray([g[n] for n in nids])[succ.parent] + succ.step_cost
-        s_of, progress = self.s_of, succ.progress
         for b, ci, gi, hi in zip(
             succ.parent.tolist(),
             succ.landing.tolist(),
@@ -303,7 +303,6 @@ class StepSearch:
                 best_g[k2] = gi
             keys.append(k2)
             parent.append(nids[b])
-            s_of.append(progress[b])
             g.append(gi)
             checked.append(not lazy)
             heapq.heappush(self.heap, (gi + w * hi, hi, len(keys) - 1))
